@@ -226,6 +226,14 @@ components:
         terminations:
           type: object
           description: Successful runs by termination.
+        tolerance:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The runs' integration tolerance (rtol = atol; `SWEEP_TOLERANCE`, 1e-6, unless the
+            flight's settings give one); absent for RK4.
         type:
           type: string
           description: Always `aggregate`.
@@ -1479,9 +1487,14 @@ components:
           format: double
           description: Time cap, s.
         tolerance:
-          type: number
+          type:
+          - number
+          - 'null'
           format: double
-          description: Relative and absolute tolerance (Dormand–Prince).
+          description: |-
+            Relative and absolute tolerance (Dormand–Prince). When it is not given: 1e-8 for a
+            flight (`FLIGHT_TOLERANCE`, the spec's), 1e-6 for each run of a sweep
+            (`SWEEP_TOLERANCE`; decision 0014).
       additionalProperties: false
     Stats:
       type: object

@@ -236,7 +236,12 @@ pub fn flight_from_value(doc: Value) -> Result<Flight, FieldError> {
 
 /// Builds a flight, naming the path under `flight.`.
 pub fn build_flight(flight: &Flight, limits: &FlightLimits) -> Result<Simulation, FieldError> {
-    let mut sim = flight.build().map_err(|e| err(format!("flight.{}", e.path), e.reason))?;
+    build_flight_with_tolerance(flight, limits, crate::wire::FLIGHT_TOLERANCE)
+}
+
+/// `build_flight` with `default_tolerance` where the flight's settings give none.
+pub fn build_flight_with_tolerance(flight: &Flight, limits: &FlightLimits, default_tolerance: f64) -> Result<Simulation, FieldError> {
+    let mut sim = flight.build_with_tolerance(default_tolerance).map_err(|e| err(format!("flight.{}", e.path), e.reason))?;
     limits.apply(&mut sim);
     Ok(sim)
 }

@@ -25,7 +25,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::request::{build_flight, flight_from_value, resolve_flight, FlightLimits};
+use crate::request::{build_flight_with_tolerance, flight_from_value, resolve_flight, FlightLimits};
+use crate::wire::SWEEP_TOLERANCE;
 use crate::wire::{FieldError, Flight};
 
 fn err(path: impl Into<String>, reason: impl Into<String>) -> FieldError {
@@ -250,7 +251,7 @@ impl SweepRequest {
             return Err(err("output.progress_every", "must be at least 1"));
         }
         let flight = resolve_flight(self.flight.as_ref(), self.example.as_deref(), &self.overrides)?;
-        let base = build_flight(&flight, &limits.flight)?;
+        let base = build_flight_with_tolerance(&flight, &limits.flight, SWEEP_TOLERANCE)?;
         let base_doc = serde_json::to_value(&flight).expect("a flight serializes");
         let mut params = Vec::new();
         for (key, p) in &self.dispersion {
@@ -446,7 +447,7 @@ impl SweepPlan {
                 }
             }
         }
-        let built = flight_from_value(doc).and_then(|f| build_flight(&f, &self.limits));
+        let built = flight_from_value(doc).and_then(|f| build_flight_with_tolerance(&f, &self.limits, SWEEP_TOLERANCE));
         let result = match built {
             Ok(sim) => self.fly(&sim, cancel),
             Err(e) => Err(RunFailure { cause: "invalid_flight", message: e.to_string() }),
@@ -607,6 +608,10 @@ pub struct AggregateLine {
     pub apogee_agl_m: Stats,
     /// Landing points.
     pub landing: Landing,
+    /// The runs' integration tolerance (rtol = atol; `SWEEP_TOLERANCE`, 1e-6, unless the
+    /// flight's settings give one); absent for RK4.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
 }
 
 /// Accumulates the runs in index order, keeping only the few numbers the statistics need.
@@ -702,6 +707,7 @@ impl Aggregator {
             terminations: self.terminations.clone(),
             apogee_agl_m: stats(&self.apogee),
             landing: Landing { count: n as u64, east_m: stats(&self.east), north_m: stats(&self.north), covariance_m2: covariance, ellipses },
+            tolerance: None,
         }
     }
 }
@@ -782,7 +788,11 @@ pub fn run_sweep(
         sink(chunk, hi).map_err(|reason| SweepStop::Sink { reason })?;
         lo = hi;
     }
-    let line = agg.finish(&plan.base.env.earth);
+    let mut line = agg.finish(&plan.base.env.earth);
+    line.tolerance = match plan.base.settings.method {
+        hpr_engine::ode::Method::DormandPrince54 { rtol, .. } => Some(rtol),
+        _ => None,
+    };
     let mut text = serde_json::to_string(&line).expect("numbers serialize");
     text.push('\n');
     sink(text, plan.runs).map_err(|reason| SweepStop::Sink { reason })?;

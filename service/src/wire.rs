@@ -540,9 +540,11 @@ pub struct SettingsSpec {
     /// `dormand_prince` (default) or `rk4`.
     #[serde(default)]
     pub integrator: IntegratorSpec,
-    /// Relative and absolute tolerance (Dormand–Prince).
-    #[serde(default = "tol")]
-    pub tolerance: f64,
+    /// Relative and absolute tolerance (Dormand–Prince). When it is not given: 1e-8 for a
+    /// flight (`FLIGHT_TOLERANCE`, the spec's), 1e-6 for each run of a sweep
+    /// (`SWEEP_TOLERANCE`; decision 0014).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     /// RK4 step, s.
     #[serde(default = "rk4_step")]
     pub rk4_step_s: f64,
@@ -554,9 +556,11 @@ pub struct SettingsSpec {
     pub max_steps: u64,
 }
 
-fn tol() -> f64 {
-    1e-8
-}
+/// The tolerance of a flight whose settings give none (the spec's FlightSettings::default).
+pub const FLIGHT_TOLERANCE: f64 = 1e-8;
+/// The tolerance of each run of a sweep whose flight gives none (decision 0014: a dispersion's
+/// runs need their integration error far below the sweep's own statistical error, not 1e-8).
+pub const SWEEP_TOLERANCE: f64 = 1e-6;
 fn rk4_step() -> f64 {
     1e-3
 }
@@ -569,7 +573,7 @@ fn steps() -> u64 {
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        Self { integrator: IntegratorSpec::DormandPrince, tolerance: tol(), rk4_step_s: rk4_step(), time_cap_s: cap(), max_steps: steps() }
+        Self { integrator: IntegratorSpec::DormandPrince, tolerance: None, rk4_step_s: rk4_step(), time_cap_s: cap(), max_steps: steps() }
     }
 }
 
@@ -868,8 +872,15 @@ impl Flight {
         serde_json::from_str(text)
     }
 
-    /// Checks every field and builds the engine's simulation.
+    /// Checks every field and builds the engine's simulation; a tolerance the settings do not
+    /// give is `FLIGHT_TOLERANCE`.
     pub fn build(&self) -> Result<Simulation, FieldError> {
+        self.build_with_tolerance(FLIGHT_TOLERANCE)
+    }
+
+    /// `build`, with `default_tolerance` where the settings give no tolerance (a sweep's runs
+    /// use `SWEEP_TOLERANCE`).
+    pub fn build_with_tolerance(&self, default_tolerance: f64) -> Result<Simulation, FieldError> {
         // The airframe.
         let r = &self.rocket;
         let placed = r.components.iter().enumerate().map(|(i, c)| c.to_engine(&format!("rocket.components[{i}]"))).collect::<Result<Vec<_>, _>>()?;
@@ -1011,7 +1022,7 @@ impl Flight {
         let s = &self.settings;
         let method = match s.integrator {
             IntegratorSpec::DormandPrince => {
-                let t = positive("settings.tolerance", s.tolerance)?;
+                let t = positive("settings.tolerance", s.tolerance.unwrap_or(default_tolerance))?;
                 Method::DormandPrince54 { rtol: t, atol: t }
             }
             IntegratorSpec::Rk4 => Method::Rk4 { step_s: positive("settings.rk4_step_s", s.rk4_step_s)? },
