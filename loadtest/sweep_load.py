@@ -20,15 +20,10 @@ import subprocess
 import sys
 import time
 
-DISPERSION = {
-    "/motors/0/thrust/parametric/total_impulse_ns": {"normal": {"std": 0.02}, "scale": "relative"},
-    "/rocket/components/2/mass_kg": {"normal": {"std": 0.05}, "scale": "relative"},
-    "/parachutes/0/cd_s_m2": {"normal": {"std": 0.05}, "scale": "relative"},
-    "launch.inclination_deg": {"normal": {"std": 1.0}},
-    "launch.heading_deg": {"normal": {"std": 2.0}},
-    "wind.east_m_s": {"normal": {"std": 2.0}},
-    "wind.north_m_s": {"normal": {"std": 2.0}},
-}
+# The sweep's perturbations, shared with `service/benches/sweep.rs` and
+# `service/tests/sweep_tolerance.rs`.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "hpr98-l-dispersion.json")) as _f:
+    DISPERSION = json.load(_f)
 
 
 def loopback(host):
@@ -46,10 +41,14 @@ def vm_hwm_kb(pid):
     return None
 
 
-def sweep(host, port, example, runs, seed, timeout_s):
-    """Posts one sweep (HTTP/1.0, so the body is close-delimited) and reads it to the end."""
-    body = json.dumps({"example": example, "runs": runs, "seed": seed, "dispersion": DISPERSION,
-                       "output": {"progress_every": max(1, runs // 100)}}).encode()
+def sweep(host, port, example, runs, seed, timeout_s, tolerance=None):
+    """Posts one sweep (HTTP/1.0, so the body is close-delimited) and reads it to the end. With
+    `tolerance`, the runs fly at it instead of the sweep's default (decision 0014)."""
+    req = {"example": example, "runs": runs, "seed": seed, "dispersion": DISPERSION,
+           "output": {"progress_every": max(1, runs // 100)}}
+    if tolerance is not None:
+        req["overrides"] = {"/settings/tolerance": tolerance}
+    body = json.dumps(req).encode()
     t0 = time.monotonic()
     s = socket.create_connection((host, port), timeout=timeout_s)
     s.sendall(b"POST /sweeps HTTP/1.0\r\nHost: %s\r\nContent-Type: application/json\r\nContent-Length: %d\r\n\r\n"
@@ -78,7 +77,7 @@ def sweep(host, port, example, runs, seed, timeout_s):
     return {"status": code, "runs": runs, "seconds_to_aggregate": round(total, 3),
             "seconds_to_first_line": round(first or 0.0, 4), "flights_per_s": round(runs / total, 1),
             "lines": counts, "mib": round(nbytes / 2**20, 2), "last_type": agg.get("type"),
-            "failed": agg.get("failed", {}).get("total"),
+            "failed": agg.get("failed", {}).get("total"), "tolerance": agg.get("tolerance"),
             "apogee_mean_m": agg.get("apogee_agl_m", {}).get("mean")}
 
 
@@ -105,6 +104,7 @@ def main():
     ap.add_argument("--example", default="hpr98-l")
     ap.add_argument("--runs", type=int, nargs="+", default=[1000, 10000, 20000])
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--tolerance", type=float, help="the runs' tolerance (default: the sweep's, 1e-6)")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds one sweep may take")
     a = ap.parse_args()
     host, port = a.addr.rsplit(":", 1)
@@ -120,7 +120,7 @@ def main():
             proc, p = start_server(a.binary, p, a.threads)
             pid = proc.pid
         try:
-            r = sweep(host, p, a.example, runs, a.seed, a.timeout)
+            r = sweep(host, p, a.example, runs, a.seed, a.timeout, a.tolerance)
             if pid:
                 r["server_peak_rss_mib"] = round(vm_hwm_kb(pid) / 1024, 1)
             results.append(r)
