@@ -723,6 +723,14 @@ impl<'a> Ctx<'a> {
         Ok(rail_force_n)
     }
 
+    /// Forgets the last derivative's point, when the equations change under it (a new interval,
+    /// a canopy opening).
+    fn forget_last(&mut self) {
+        if let Some(l) = &mut self.last {
+            l.t = f64::NAN;
+        }
+    }
+
     /// The last derivative's sample, when it was taken at (t, y).
     #[inline]
     fn cached(&self, t: f64, y: &State) -> Option<&Sample> {
@@ -881,9 +889,7 @@ impl<'a> Runner<'a> {
         self.ctx.any_burning = self.ctx.burning.iter().any(|b| *b);
         self.ctx.fixed_mass = if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
         self.ctx.fixed_ic_inv = self.ctx.fixed_mass.and_then(|p| (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m.try_inverse());
-        if let Some(l) = &mut self.ctx.last {
-            l.t = f64::NAN;
-        }
+        self.ctx.forget_last();
         self.ctx.descent_offset = None;
     }
 
@@ -1068,6 +1074,24 @@ impl<'a> Runner<'a> {
                 }
                 self.chutes[i] = ChuteState::Open;
                 self.ctx.chutes.cd_s_m2 += sim.parachutes[i].cd_s_m2;
+                if self.ctx.phase == Phase::Free {
+                    // The centre of mass carries on as a point mass; the body stops turning and
+                    // moves rigidly with it. Done before the event, so that the opening's sample
+                    // is of the open canopy.
+                    let s = self.sample(t, y)?;
+                    y[3] = s.v_cm.x();
+                    y[4] = s.v_cm.y();
+                    y[5] = s.v_cm.z();
+                    y[10] = 0.0;
+                    y[11] = 0.0;
+                    y[12] = 0.0;
+                    self.ctx.phase = Phase::Descent;
+                }
+                // The equations changed at (t, y): the derivative cached there (the step's
+                // last stage, without this canopy) no longer holds. The opening's sample then
+                // carries the canopy's drag: with an instant opening, the largest deceleration
+                // of the descent, whatever the step.
+                self.ctx.forget_last();
                 self.emit(rec, EventKind::ParachuteOpen { index: i }, t, y)?;
                 opened = true;
                 more = true;
@@ -1083,18 +1107,6 @@ impl<'a> Runner<'a> {
             if !more {
                 break;
             }
-        }
-        if opened && self.ctx.phase == Phase::Free {
-            // The centre of mass carries on as a point mass; the body stops turning and moves
-            // rigidly with it.
-            let s = self.sample(t, y)?;
-            y[3] = s.v_cm.x();
-            y[4] = s.v_cm.y();
-            y[5] = s.v_cm.z();
-            y[10] = 0.0;
-            y[11] = 0.0;
-            y[12] = 0.0;
-            self.ctx.phase = Phase::Descent;
         }
         Ok(opened)
     }

@@ -154,3 +154,37 @@ fn a_zero_lag_canopy_opens_at_its_trigger_and_reports_stay_in_order() {
     let main_open = ev.iter().filter(|e| e.kind.name() == "parachute_open").nth(1).unwrap();
     assert!((main_open.sample.h_cm_m - site_h - 400.0).abs() < 1e-6);
 }
+
+/// An opening's event sample is of the open canopy: its drag is the canopies' C_D·S times the
+/// sample's own dynamic pressure, to rounding, for the drogue (which ends free flight) and for
+/// the main (which opens under the drogue). With the opening instant, that sample is the
+/// descent's largest deceleration, so the summary's maximum acceleration no longer depends on
+/// the step after the opening: at 1e-8 and 1e-6 it is the same to 1e-4 (the two flights' speeds
+/// at the opening differ by their integration error, mm/s in 20 m/s). Before the fix the main's
+/// sample was the step's cached one, under the drogue alone (0.02 m/s² on `hpr98-l`), and the
+/// maximum came from the next step's end: 142 and 126 m/s² at the two tolerances, against 154.
+#[test]
+fn regress_an_opening_sample_carries_the_canopy() {
+    let fly = |tol: f64| {
+        let mut sim = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
+        sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 1.0 });
+        sim.parachutes.push(Parachute { name: "main".into(), cd_s_m2: 4.0, trigger: Trigger::HeightOnDescent(300.0), lag_s: 1.5 });
+        sim.settings.method = hpr_engine::ode::Method::DormandPrince54 { rtol: tol, atol: tol };
+        let mut rec = Memory::default();
+        sim.run(&mut rec).unwrap();
+        let dry = sim.vehicle.dry().cg();
+        let opens: Vec<_> = rec.events.iter().filter(|e| matches!(e.kind, EventKind::ParachuteOpen { .. })).map(|e| e.sample).collect();
+        let peak = rec.steps.iter().chain(rec.events.iter().map(|e| &e.sample)).filter(|s| s.phase != Phase::Pad).map(|s| s.velocity_and_acceleration_of(&dry).1.norm()).fold(0.0, f64::max);
+        (opens, peak, dry)
+    };
+    let (opens, peak8, dry) = fly(1e-8);
+    for (s, cd_s) in opens.iter().zip([0.3, 4.3]) {
+        assert_eq!(s.phase, Phase::Descent);
+        let drag = s.aero_force.norm();
+        assert!((drag - s.q_pa * cd_s).abs() <= 1e-12 * drag, "drag {drag} N against q·C_D S {} N", s.q_pa * cd_s);
+    }
+    let main = opens[1].velocity_and_acceleration_of(&dry).1.norm();
+    assert_eq!(peak8, main, "the largest acceleration is the main's opening");
+    let (_, peak6, _) = fly(1e-6);
+    assert!((peak6 - peak8).abs() < 1e-4 * peak8, "peak {peak6} at 1e-6 against {peak8} at 1e-8");
+}
