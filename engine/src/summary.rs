@@ -5,7 +5,10 @@
 //! accelerations are those of the centre of dry mass (the body point where the centre of mass
 //! ends up at burnout, as RocketPy reports them), taken at the ends of the accepted steps and at
 //! events; accelerations are kinematic (gravity's pull included, not an accelerometer's specific
-//! force).
+//! force). The largest speed is also looked for between two consecutive step ends where it peaks
+//! (its rate falls through zero): on the cubic Hermite interpolant of their speeds and rates,
+//! whose error is h⁴/384 · max|v⁗| (de Boor 1978, ch. IV), so that it does not depend on where
+//! the steps happen to end.
 
 use crate::frames::{Body, Vec3};
 use crate::recorder::{Event, EventKind, Phase, Recorder, RecorderStop, Sample, Termination};
@@ -24,7 +27,8 @@ pub struct Summary {
     pub apogee_east_m: Option<f64>,
     /// North of the pad at apogee, m.
     pub apogee_north_m: Option<f64>,
-    /// Largest speed of the centre of dry mass, m/s.
+    /// Largest speed of the centre of dry mass, m/s: at the step ends and events, and between
+    /// two step ends where it peaks, on their cubic (module documentation).
     pub max_speed_m_s: f64,
     /// Largest Mach number.
     pub max_mach: f64,
@@ -60,8 +64,36 @@ pub struct SummaryRecorder<'a> {
     dry_cg: Vec3<Body>,
     site_h_m: f64,
     powered: (f64, f64),
+    /// The last step end's time, speed, rate of speed and phase, while no event has come since.
+    prev: Option<(f64, f64, f64, Phase)>,
     /// The summary so far.
     pub summary: Summary,
+}
+
+/// The largest value of the cubic Hermite interpolant on [t0, t1] of a speed with values v0, v1
+/// and rates r0 > 0 > r1 at the ends: its rate, a quadratic in θ = (t − t0)/(t1 − t0), goes from
+/// h·r0 > 0 to h·r1 < 0, so it has one root in (0, 1), found here by bisection.
+fn hermite_peak(t0: f64, v0: f64, r0: f64, t1: f64, v1: f64, r1: f64) -> f64 {
+    let h = t1 - t0;
+    let (m0, m1) = (h * r0, h * r1);
+    // dp/dθ = a θ² + b θ + m0 for p(θ) = (2θ³ − 3θ² + 1) v0 + (θ³ − 2θ² + θ) m0
+    // + (−2θ³ + 3θ²) v1 + (θ³ − θ²) m1.
+    let a = 6.0 * (v0 - v1) + 3.0 * (m0 + m1);
+    let b = -6.0 * (v0 - v1) - 4.0 * m0 - 2.0 * m1;
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    // 60 halvings leave an interval of 1e-18: below the spacing of f64 near the root.
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (a * mid + b) * mid + m0 > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let th = 0.5 * (lo + hi);
+    let th2 = th * th;
+    let th3 = th2 * th;
+    (2.0 * th3 - 3.0 * th2 + 1.0) * v0 + (th3 - 2.0 * th2 + th) * m0 + (-2.0 * th3 + 3.0 * th2) * v1 + (th3 - th2) * m1
 }
 
 impl<'a> SummaryRecorder<'a> {
@@ -74,6 +106,7 @@ impl<'a> SummaryRecorder<'a> {
             dry_cg: dry.cg(),
             site_h_m: sim.env.earth.site().h_m,
             powered: (first_ignition, sim.vehicle.last_burnout_s()),
+            prev: None,
             summary: Summary::default(),
         }
     }
@@ -127,11 +160,25 @@ impl Recorder for SummaryRecorder<'_> {
     }
     fn step(&mut self, s: &Sample) -> Result<(), RecorderStop> {
         self.watch(s);
+        let (v, a) = s.velocity_and_acceleration_of(&self.dry_cg);
+        let speed = v.norm();
+        let rate = if speed > 0.0 { v.dot(&a) / speed } else { 0.0 };
+        // A peak of the speed inside the last step: refine it on the step ends' cubic. Only
+        // within one phase and with no event since the last step end, where the equations and
+        // the rates at both ends belong to one smooth piece of the flight.
+        if let Some((t0, v0, r0, phase)) = self.prev {
+            if phase == s.phase && r0 > 0.0 && rate < 0.0 && s.t_s > t0 {
+                let peak = hermite_peak(t0, v0, r0, s.t_s, speed, rate);
+                self.summary.max_speed_m_s = self.summary.max_speed_m_s.max(peak);
+            }
+        }
+        self.prev = Some((s.t_s, speed, rate, s.phase));
         self.inner.step(s)
     }
     fn event(&mut self, e: &Event) -> Result<(), RecorderStop> {
         let s = &e.sample;
         self.watch(s);
+        self.prev = None;
         let m = &mut self.summary;
         match e.kind {
             EventKind::Apogee => {
@@ -154,5 +201,20 @@ impl Recorder for SummaryRecorder<'_> {
             _ => {}
         }
         self.inner.event(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cubic Hermite interpolant reproduces any cubic, so on a quadratic speed its peak is
+    /// the quadratic's: v = 10 − (t − 0.3)² on [0, 1], to rounding.
+    #[test]
+    fn analytic_hermite_peak_of_a_quadratic() {
+        let v = |t: f64| 10.0 - (t - 0.3) * (t - 0.3);
+        let r = |t: f64| -2.0 * (t - 0.3);
+        let p = hermite_peak(0.0, v(0.0), r(0.0), 1.0, v(1.0), r(1.0));
+        assert!((p - 10.0).abs() < 1e-14, "{p}");
     }
 }

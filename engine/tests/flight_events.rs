@@ -334,3 +334,22 @@ fn weathercocking_turns_the_rocket_into_the_wind() {
     assert!(wind_axis < -0.01, "axis east component at burnout {wind_axis}: not into the wind");
     assert!(wind_apo.x() < -10.0 * calm_drift, "windy apogee {} m east, calm drift {calm_drift} m", wind_apo.x());
 }
+
+/// The summary's largest speed is found between step ends, on the cubic through their speeds
+/// and rates, so it no longer depends on where the steps end: on the windy test flight at 1e-6
+/// and at 1e-10 it agrees to 1e-4 m/s (measured 4e-6 m/s: the cubic's error h⁴/384·|v⁗| at
+/// steps of some 30 ms, plus the integration error of the states at 1e-6). The largest speed
+/// of the step ends alone differed by 0.022 m/s (215.9605 against 215.9826 m/s).
+#[test]
+fn regress_max_speed_does_not_depend_on_the_steps() {
+    let max_speed = |tol: f64| {
+        let mut sim = test_flight(Wind::Constant(Vec3::new(5.0, 0.0, 0.0)));
+        sim.settings.method = Method::DormandPrince54 { rtol: tol, atol: tol };
+        let mut sink = hpr_engine::recorder::Discard;
+        let mut rec = hpr_engine::summary::SummaryRecorder::new(&sim, &mut sink);
+        let out = sim.run(&mut rec).unwrap();
+        rec.finish(&sim, &out).max_speed_m_s
+    };
+    let (loose, tight) = (max_speed(1e-6), max_speed(1e-10));
+    assert!((loose - tight).abs() < 1e-4, "{loose} m/s at 1e-6 against {tight} m/s at 1e-10");
+}
