@@ -26,8 +26,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::request::{build_flight_with_tolerance, flight_from_value, resolve_flight, FlightLimits};
-use crate::wire::SWEEP_TOLERANCE;
-use crate::wire::{FieldError, Flight};
+use crate::wire::{FieldError, Flight, SWEEP_TOLERANCE};
 
 fn err(path: impl Into<String>, reason: impl Into<String>) -> FieldError {
     FieldError { path: path.into(), reason: reason.into() }
