@@ -219,7 +219,12 @@ mod tests {
         let grids: Vec<Vec<f64>> = vec![
             vec![0.0, 1.0],
             vec![0.3, 0.31, 0.5, 0.5 + 1e-9, 2.0, 2.5, 5.0],
-            (0..=40).map(|i| f64::from(i) / 50.0).chain([1.1 - 1e-9]).chain((220..=260).map(|i| f64::from(i) / 200.0)).chain((66..=100).map(|i| f64::from(i) / 50.0)).collect(),
+            (0..=40)
+                .map(|i| f64::from(i) / 50.0)
+                .chain([1.1 - 1e-9])
+                .chain((220..=260).map(|i| f64::from(i) / 200.0))
+                .chain((66..=100).map(|i| f64::from(i) / 50.0))
+                .collect(),
             (0..200).map(|i| (f64::from(i) * 0.37).sin().abs() + f64::from(i)).collect(),
         ];
         for g in grids {

@@ -95,8 +95,10 @@ pub const ISA_MIN_H_M: f64 = -5_000.0;
 pub const ISA_MAX_H_M: f64 = 86_000.0;
 /// The ratio M/M₀ of the mean molecular weight from 80 km to 86 km geometric, every 0.5 km
 /// (US1976, Table 8). Below 80 km it is 1.
-const ISA_M_RATIO: [f64; 13] =
-    [1.0, 0.999_996, 0.999_989, 0.999_971, 0.999_941, 0.999_909, 0.999_870, 0.999_829, 0.999_786, 0.999_741, 0.999_694, 0.999_641, 0.999_579];
+const ISA_M_RATIO: [f64; 13] = [
+    1.0, 0.999_996, 0.999_989, 0.999_971, 0.999_941, 0.999_909, 0.999_870, 0.999_829, 0.999_786, 0.999_741, 0.999_694,
+    0.999_641, 0.999_579,
+];
 
 /// Sutherland's law for the dynamic viscosity, Pa·s (US1976, eq. 51).
 #[inline]
@@ -202,7 +204,8 @@ fn isa_jets(b: usize, z: f64) -> [(f64, f64, f64); 3] {
     let dp = -p * ISA_GMR_K_M / t;
     let ddp = -ISA_GMR_K_M * (dp * t - p * l) / (t * t);
     let n = dp * t - p * l;
-    let rho = (p / (R_AIR_J_KG_K * t), n / (R_AIR_J_KG_K * t * t), (ddp * t * t - 2.0 * l * n) / (R_AIR_J_KG_K * t * t * t));
+    let rho =
+        (p / (R_AIR_J_KG_K * t), n / (R_AIR_J_KG_K * t * t), (ddp * t * t - 2.0 * l * n) / (R_AIR_J_KG_K * t * t * t));
     let ia = 1.0 / (GAMMA_AIR * R_AIR_J_KG_K * t).sqrt();
     let inv_a = (ia, -l / (2.0 * t) * ia, 3.0 * l * l / (4.0 * t * t) * ia);
     let q = R0_M / (R0_M + z);
@@ -331,14 +334,20 @@ pub struct AtmosphereTable {
 /// Checks a table's heights: at least `min_len` finite, strictly increasing values.
 fn check_heights(h_m: &[f64], min_len: usize) -> Result<(), AtmosphereError> {
     if h_m.len() < min_len {
-        return Err(AtmosphereError::Invalid { field: "h_m", reason: format!("needs at least {min_len} heights, has {}", h_m.len()) });
+        return Err(AtmosphereError::Invalid {
+            field: "h_m",
+            reason: format!("needs at least {min_len} heights, has {}", h_m.len()),
+        });
     }
     for (i, &h) in h_m.iter().enumerate() {
         if !h.is_finite() {
             return Err(AtmosphereError::Invalid { field: "h_m", reason: format!("entry {i} is not a finite number") });
         }
         if i > 0 && h <= h_m[i - 1] {
-            return Err(AtmosphereError::Invalid { field: "h_m", reason: format!("entry {i} ({h} m) does not increase on entry {}", i - 1) });
+            return Err(AtmosphereError::Invalid {
+                field: "h_m",
+                reason: format!("entry {i} ({h} m) does not increase on entry {}", i - 1),
+            });
         }
     }
     Ok(())
@@ -347,7 +356,10 @@ fn check_heights(h_m: &[f64], min_len: usize) -> Result<(), AtmosphereError> {
 /// Checks a column against the heights: the same length, finite, and positive if asked.
 fn check_column(field: &'static str, v: &[f64], n: usize, positive: bool) -> Result<(), AtmosphereError> {
     if v.len() != n {
-        return Err(AtmosphereError::Invalid { field, reason: format!("has {} entries, the heights have {n}", v.len()) });
+        return Err(AtmosphereError::Invalid {
+            field,
+            reason: format!("has {} entries, the heights have {n}", v.len()),
+        });
     }
     for (i, &x) in v.iter().enumerate() {
         if !x.is_finite() {
@@ -510,7 +522,9 @@ mod tests {
         let (mut worst, mut worst_low, mut worst_rho, mut worst_ia): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
         let bases: Vec<f64> = ISA_BASE_H_M[1..7].iter().map(|h| R0_M * h / (R0_M - h)).collect();
         let near_bases = bases.iter().flat_map(|&zb| [zb.next_down(), zb, zb.next_up(), zb - 0.01, zb + 0.01]);
-        for z in (0..200_000).map(|i| ISA_MIN_H_M + (ISA_MAX_H_M - ISA_MIN_H_M) * f64::from(i) / 199_999.0).chain(near_bases) {
+        for z in
+            (0..200_000).map(|i| ISA_MIN_H_M + (ISA_MAX_H_M - ISA_MIN_H_M) * f64::from(i) / 199_999.0).chain(near_bases)
+        {
             let h = R0_M * z / (R0_M + z);
             let (exact, t_m) = isa_barometric(isa_layer(h), h);
             let (piece, t) = isa_piece_at(z);
@@ -547,7 +561,14 @@ mod tests {
     /// temperature 186.946 K is the standard's.
     #[test]
     fn analytic_isa_base_values_match_the_standard() {
-        let printed = [(22_632.06, 5e-7), (5_474.889, 2e-7), (868.0187, 1e-7), (110.9063, 5e-7), (66.93887, 1e-7), (3.956420, 2e-7)];
+        let printed = [
+            (22_632.06, 5e-7),
+            (5_474.889, 2e-7),
+            (868.0187, 1e-7),
+            (110.9063, 5e-7),
+            (66.93887, 1e-7),
+            (3.956420, 2e-7),
+        ];
         for (b, &(p, tol)) in printed.iter().enumerate() {
             assert!(rel(ISA_BASE_P_PA[b + 1], p) < tol, "layer {} base {} vs {}", b + 1, ISA_BASE_P_PA[b + 1], p);
         }
@@ -562,7 +583,12 @@ mod tests {
             } else {
                 ISA_BASE_P_PA[b] * (ISA_BASE_T_K[b] / t).powf(ISA_GMR_K_M / ISA_LAPSE_K_M[b])
             };
-            assert!(rel(p, ISA_BASE_P_PA[b + 1]) < 1e-14, "pressure at base {}: {p} vs {}", b + 1, ISA_BASE_P_PA[b + 1]);
+            assert!(
+                rel(p, ISA_BASE_P_PA[b + 1]) < 1e-14,
+                "pressure at base {}: {p} vs {}",
+                b + 1,
+                ISA_BASE_P_PA[b + 1]
+            );
         }
     }
 
@@ -611,9 +637,9 @@ mod tests {
             let a = isa(h);
             let t_m = a.pressure_pa / (R_AIR_J_KG_K * a.density_kg_m3);
             assert!(rel(a.speed_of_sound_m_s, (GAMMA_AIR * R_AIR_J_KG_K * t_m).sqrt()) < 1e-14); // half of 1.4e-14, below
-            // Kinetic and molecular-scale temperatures agree below 80 km and differ by at most
-            // 1 − 0.999579 above it (US1976 Table 8); 1.4e-14 allows the pressure's and the
-            // density's interpolants (each within 7e-15, `analytic_pressure_interpolant_is_the_formula`).
+                                                                                                 // Kinetic and molecular-scale temperatures agree below 80 km and differ by at most
+                                                                                                 // 1 − 0.999579 above it (US1976 Table 8); 1.4e-14 allows the pressure's and the
+                                                                                                 // density's interpolants (each within 7e-15, `analytic_pressure_interpolant_is_the_formula`).
             assert!(t_m >= a.temperature_k * (1.0 - 1.4e-14) && t_m / a.temperature_k < 1.000_43);
             h += 250.0;
         }
@@ -652,7 +678,11 @@ mod tests {
         assert!(rel(mid.pressure_pa, isa(15_500.0).pressure_pa) < 3e-5);
         assert!((mid.temperature_k - 216.65).abs() < 1e-9);
         let tro = tab.air(5_500.0).unwrap();
-        assert!(rel(tro.pressure_pa, isa(5_500.0).pressure_pa) < 4.5e-4, "{}", rel(tro.pressure_pa, isa(5_500.0).pressure_pa));
+        assert!(
+            rel(tro.pressure_pa, isa(5_500.0).pressure_pa) < 4.5e-4,
+            "{}",
+            rel(tro.pressure_pa, isa(5_500.0).pressure_pa)
+        );
         // Temperature is linear in the troposphere (linear in geopotential height, nearly so in
         // geometric: 0.0065 K/m × 0.16 m ≈ 1e-3 K).
         assert!((tro.temperature_k - isa(5_500.0).temperature_k).abs() < 2e-3);
@@ -696,7 +726,9 @@ mod tests {
     /// and holds its end values beyond them; a constant wind is the same everywhere.
     #[test]
     fn analytic_wind_table() {
-        let w = Wind::Table(WindTable::new(vec![100.0, 1100.0, 3100.0], vec![0.0, 10.0, -10.0], vec![5.0, 5.0, 1.0]).unwrap());
+        let w = Wind::Table(
+            WindTable::new(vec![100.0, 1100.0, 3100.0], vec![0.0, 10.0, -10.0], vec![5.0, 5.0, 1.0]).unwrap(),
+        );
         let v = w.at(600.0);
         assert!((v.x() - 5.0).abs() < 1e-12 && (v.y() - 5.0).abs() < 1e-12 && v.z() == 0.0);
         let v = w.at(2100.0);

@@ -220,13 +220,21 @@ impl Earth {
         let (so, co) = site.lon_rad.sin_cos();
         // L's axes in ECEF (the local east-north-up frame, e.g. NIMA TR8350.2 fig. 2.1 axes).
         let ecef_to_launch = Matrix3::new(
-            -so, co, 0.0, //
-            -sl * co, -sl * so, cl, //
-            cl * co, cl * so, sl,
+            -so,
+            co,
+            0.0, //
+            -sl * co,
+            -sl * so,
+            cl, //
+            cl * co,
+            cl * so,
+            sl,
         );
         let rotation_rad_s = match model {
             // The Earth's spin axis is ECEF's z, which in local axes is (0, cos φ₀, sin φ₀).
-            EarthModel::Wgs84 { rotating: true } | EarthModel::Wgs84ConstantGravity { rotating: true, .. } => Vec3::new(0.0, WGS84_OMEGA_RAD_S * cl, WGS84_OMEGA_RAD_S * sl),
+            EarthModel::Wgs84 { rotating: true } | EarthModel::Wgs84ConstantGravity { rotating: true, .. } => {
+                Vec3::new(0.0, WGS84_OMEGA_RAD_S * cl, WGS84_OMEGA_RAD_S * sl)
+            }
             _ => Vec3::zeros(),
         };
         // Meridian radius M and prime-vertical radius N at the site (Torge 2001, Geodesy, eqs.
@@ -366,7 +374,8 @@ impl Earth {
                 // At a pole east has no meaning; the longitude stays the site's.
                 let dlon = if m_lon.abs() > 1e-6 { p.x() / m_lon } else { 0.0 };
                 Geodetic {
-                    lat_rad: (self.site.lat_rad + p.y() / m_lat).clamp(-core::f64::consts::FRAC_PI_2, core::f64::consts::FRAC_PI_2),
+                    lat_rad: (self.site.lat_rad + p.y() / m_lat)
+                        .clamp(-core::f64::consts::FRAC_PI_2, core::f64::consts::FRAC_PI_2),
                     lon_rad: self.site.lon_rad + dlon,
                     h_m: self.site.h_m + p.z(),
                 }
@@ -385,9 +394,15 @@ impl Earth {
         match self.model {
             EarthModel::Flat { .. } => {
                 let (m_lat, m_lon) = self.flat_m_per_rad;
-                Vec3::new((g.lon_rad - self.site.lon_rad) * m_lon, (g.lat_rad - self.site.lat_rad) * m_lat, g.h_m - self.site.h_m)
+                Vec3::new(
+                    (g.lon_rad - self.site.lon_rad) * m_lon,
+                    (g.lat_rad - self.site.lat_rad) * m_lat,
+                    g.h_m - self.site.h_m,
+                )
             }
-            EarthModel::Wgs84 { .. } | EarthModel::Wgs84ConstantGravity { .. } => Vec3::from_raw(self.ecef_to_launch * (geodetic_to_ecef(g) - self.origin_ecef_m)),
+            EarthModel::Wgs84 { .. } | EarthModel::Wgs84ConstantGravity { .. } => {
+                Vec3::from_raw(self.ecef_to_launch * (geodetic_to_ecef(g) - self.origin_ecef_m))
+            }
         }
     }
 }
@@ -409,7 +424,13 @@ mod tests {
         let mut v = Vec::new();
         for &lat in &[-89.9, -60.0, -23.363611, 0.0, 0.001, 32.990254, 45.0, 70.0, 89.99] {
             let s = site(lat, -106.97, 1400.0);
-            for &(dlat, dlon, h) in &[(0.0, 0.0, 1400.0), (0.01, -0.02, 0.0), (-0.3, 0.4, 30_000.0), (0.05, 0.05, 100_000.0), (0.0, 0.0, -400.0)] {
+            for &(dlat, dlon, h) in &[
+                (0.0, 0.0, 1400.0),
+                (0.01, -0.02, 0.0),
+                (-0.3, 0.4, 30_000.0),
+                (0.05, 0.05, 100_000.0),
+                (0.0, 0.0, -400.0),
+            ] {
                 let lat_p = (lat + dlat).clamp(-89.999, 89.999);
                 v.push((s, site(lat_p, -106.97 + dlon, h)));
             }
@@ -476,10 +497,15 @@ mod tests {
             let e = wgs(s);
             let o = Vec3::zeros();
             assert!((e.height_m(&o) - s.h_m).abs() < 4e-9); // four ulps of ECEF, as above
-            // At the site the near-site normal's κ is the exact one, so only the rows' rounding
-            // is left (a few 1e-16; 2.2e-16 measured): 1e-15.
+                                                            // At the site the near-site normal's κ is the exact one, so only the rows' rounding
+                                                            // is left (a few 1e-16; 2.2e-16 measured): 1e-15.
             let up = e.up(&o);
-            assert!((up.z() - 1.0).abs() < 1e-15 && up.x().abs() < 1e-15 && up.y().abs() < 1e-15, "{:?} at {:?}", up, s);
+            assert!(
+                (up.z() - 1.0).abs() < 1e-15 && up.x().abs() < 1e-15 && up.y().abs() < 1e-15,
+                "{:?} at {:?}",
+                up,
+                s
+            );
         }
     }
 
@@ -540,7 +566,8 @@ mod tests {
         assert!((w.norm() - WGS84_OMEGA_RAD_S).abs() < 1e-19); // a few ulps of 7.3e-5 (1.4e-20 each)
         assert_eq!(w.x(), 0.0);
         assert!((w.z().atan2(w.y()) - 32.990254f64.to_radians()).abs() < 1e-15);
-        let still = Earth::new(site(32.990254, -106.974998, 1400.0), 0.0, EarthModel::Wgs84 { rotating: false }).unwrap();
+        let still =
+            Earth::new(site(32.990254, -106.974998, 1400.0), 0.0, EarthModel::Wgs84 { rotating: false }).unwrap();
         assert_eq!(still.rotation(), Vec3::zeros());
         // Non-rotating WGS84 keeps the same normal gravity.
         assert_eq!(still.gravity(&Vec3::new(10.0, 20.0, 300.0)), e.gravity(&Vec3::new(10.0, 20.0, 300.0)));

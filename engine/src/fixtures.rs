@@ -17,15 +17,9 @@ pub const DIAMETER_M: f64 = 0.0809;
 /// A K-class motor of our own making: a fast rise to 1 kN, a regressive burn, 3.2 s, about
 /// 2.4 kN·s; 1.4 kg of propellant lumped at 0.42 m from the nozzle; a 21.6 mm nozzle exit.
 pub fn test_motor() -> Motor {
-    let curve = ThrustCurve::new(vec![
-        (0.0, 0.0),
-        (0.05, 900.0),
-        (0.5, 1000.0),
-        (2.5, 700.0),
-        (3.0, 300.0),
-        (3.2, 0.0),
-    ])
-    .expect("the test curve is valid");
+    let curve =
+        ThrustCurve::new(vec![(0.0, 0.0), (0.05, 900.0), (0.5, 1000.0), (2.5, 700.0), (3.0, 300.0), (3.2, 0.0)])
+            .expect("the test curve is valid");
     Motor {
         curve,
         propellant: Propellant::Lumped { mass_kg: 1.4, cg_m: 0.42, length_m: 0.72, radius_m: 0.0214 },

@@ -338,7 +338,8 @@ mod tests {
         let mut worst: f64 = 0.0;
         for i in 0..1000 {
             let f = f64::from(i);
-            let (w, x, y, z) = ((0.37 * f).sin(), (0.91 * f + 1.0).cos(), (1.7 * f).sin() - 0.2, (0.13 * f).cos() * 0.8);
+            let (w, x, y, z) =
+                ((0.37 * f).sin(), (0.91 * f + 1.0).cos(), (1.7 * f).sin() - 0.2, (0.13 * f).cos() * 0.8);
             let len = (w * w + x * x + y * y + z * z).sqrt();
             let k = (0.5 + 1.5 * (f / 999.0)) / len;
             let (w, x, y, z) = (w * k, x * k, y * k, z * k);

@@ -33,10 +33,7 @@ pub enum MotorError {
 }
 
 fn invalid(field: impl Into<String>, reason: impl Into<String>) -> MotorError {
-    MotorError::Invalid {
-        field: field.into(),
-        reason: reason.into(),
-    }
+    MotorError::Invalid { field: field.into(), reason: reason.into() }
 }
 
 /// A thrust curve: thrust (N) against time from ignition (s), linear between its points, zero
@@ -69,40 +66,25 @@ impl ThrustCurve {
     pub fn new(points: Vec<(f64, f64)>) -> Result<Self, MotorError> {
         for (i, &(t, f)) in points.iter().enumerate() {
             if !t.is_finite() || !f.is_finite() {
-                return Err(invalid(
-                    format!("thrust_curve[{i}]"),
-                    "time and thrust must be finite",
-                ));
+                return Err(invalid(format!("thrust_curve[{i}]"), "time and thrust must be finite"));
             }
             if t < 0.0 {
-                return Err(invalid(
-                    format!("thrust_curve[{i}]"),
-                    format!("time {t} s is negative"),
-                ));
+                return Err(invalid(format!("thrust_curve[{i}]"), format!("time {t} s is negative")));
             }
             if f < 0.0 {
-                return Err(invalid(
-                    format!("thrust_curve[{i}]"),
-                    format!("thrust {f} N is negative"),
-                ));
+                return Err(invalid(format!("thrust_curve[{i}]"), format!("thrust {f} N is negative")));
             }
             if i > 0 && t <= points[i - 1].0 {
                 return Err(invalid(
                     format!("thrust_curve[{i}]"),
-                    format!(
-                        "time {t} s is not after the previous point's {} s",
-                        points[i - 1].0
-                    ),
+                    format!("time {t} s is not after the previous point's {} s", points[i - 1].0),
                 ));
             }
         }
         let prepend = points.first().is_some_and(|&(t, _)| t > 0.0);
         let n = points.len() + usize::from(prepend);
         if n < 2 {
-            return Err(invalid(
-                "thrust_curve",
-                "needs at least two points (after a (0, 0) start is added)",
-            ));
+            return Err(invalid("thrust_curve", "needs at least two points (after a (0, 0) start is added)"));
         }
         let mut t_s = Vec::with_capacity(n);
         let mut f_n = Vec::with_capacity(n);
@@ -124,13 +106,7 @@ impl ThrustCurve {
         let half_slope = (0..n - 1).map(|i| 0.5 * ((f_n[i + 1] - f_n[i]) / (t_s[i + 1] - t_s[i]))).collect();
         let total = impulse_ns[n - 1];
         let inv_total_ns = if total > 0.0 { 1.0 / total } else { 0.0 };
-        Ok(Self {
-            t_s,
-            f_n,
-            impulse_ns,
-            half_slope,
-            inv_total_ns,
-        })
+        Ok(Self { t_s, f_n, impulse_ns, half_slope, inv_total_ns })
     }
 
     /// The index i of the knot interval [t_i, t_{i+1}] holding `t_s` (clamped to the first and
@@ -231,19 +207,14 @@ impl Propellant {
     /// (transverse, axial) inertia about the propellant's own centre when `mass_kg` is left.
     fn inertia_kgm2(&self, mass_kg: f64) -> (f64, f64) {
         match self {
-            Propellant::Lumped {
-                length_m, radius_m, ..
-            } => {
+            Propellant::Lumped { length_m, radius_m, .. } => {
                 // Solid cylinder: I_t = m(3r² + L²)/12, I_a = m r²/2 (Beer & Johnston, Vector
                 // Mechanics for Engineers, table of mass moments of inertia). OpenRocket treats a
                 // motor the same way (ThrustCurveMotor: Inertia.filledCylinderRotational/
                 // Longitudinal of the motor's radius and length), and RocketPy's GenericMotor
                 // uses this formula on its chamber (motor.py, GenericMotor.propellant_I_11/33).
                 let r2 = radius_m * radius_m;
-                (
-                    mass_kg * (0.25 * r2 + length_m * length_m * (1.0 / 12.0)),
-                    0.5 * mass_kg * r2,
-                )
+                (mass_kg * (0.25 * r2 + length_m * length_m * (1.0 / 12.0)), 0.5 * mass_kg * r2)
             }
             Propellant::Grains(g) => g.inertia_kgm2(mass_kg),
         }
@@ -277,9 +248,7 @@ impl Grains {
     /// Mass of the whole stack at ignition: N ρ π (r_o² − r_i0²) h0, kg (RocketPy 1.13.0
     /// `SolidMotor.grain_initial_mass` times `grain_number`).
     pub fn initial_mass_kg(&self) -> f64 {
-        f64::from(self.count)
-            * self.density_kg_m3
-            * self.grain_volume_m3(self.initial_inner_radius_m)
+        f64::from(self.count) * self.density_kg_m3 * self.grain_volume_m3(self.initial_inner_radius_m)
     }
 
     /// The volume of one grain whose core has regressed to radius `r_m`, with the height that
@@ -300,8 +269,7 @@ impl Grains {
     /// The core radius at burnout: the web is gone (r_i = r_o) or the ends have met (h = 0),
     /// whichever comes first (RocketPy's `terminate_burn` event, (r_o − r_i)·h = 0).
     fn burnout_inner_radius_m(&self) -> f64 {
-        self.outer_radius_m
-            .min(self.initial_inner_radius_m + 0.5 * self.initial_height_m)
+        self.outer_radius_m.min(self.initial_inner_radius_m + 0.5 * self.initial_height_m)
     }
 
     /// The core radius and grain height, m, when `mass_kg` of the stack is left.
@@ -358,11 +326,7 @@ impl Grains {
             // A step that would leave the bracket is replaced by bisection, so the iteration
             // cannot diverge where the cubic's curvature changes sign.
             let next = r + newton;
-            r = if next > lo && next < hi {
-                next
-            } else {
-                0.5 * (lo + hi)
-            };
+            r = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
             if hi - lo <= tol {
                 break;
             }
@@ -459,10 +423,7 @@ impl Motor {
     pub fn validate(&self) -> Result<(), MotorError> {
         let impulse = self.curve.total_impulse_ns();
         if !(impulse > 0.0 && impulse.is_finite()) {
-            return Err(invalid(
-                "curve",
-                format!("total impulse must be positive, got {impulse} N·s"),
-            ));
+            return Err(invalid("curve", format!("total impulse must be positive, got {impulse} N·s")));
         }
         check_non_negative("dry_mass_kg", self.dry_mass_kg)?;
         check_finite("dry_cg_m", self.dry_cg_m)?;
@@ -473,12 +434,7 @@ impl Motor {
             check_non_negative("reference_pressure_pa", p)?;
         }
         match &self.propellant {
-            Propellant::Lumped {
-                mass_kg,
-                cg_m,
-                length_m,
-                radius_m,
-            } => {
+            Propellant::Lumped { mass_kg, cg_m, length_m, radius_m } => {
                 check_positive("propellant.mass_kg", *mass_kg)?;
                 check_finite("propellant.cg_m", *cg_m)?;
                 check_non_negative("propellant.length_m", *length_m)?;
@@ -490,10 +446,7 @@ impl Motor {
                 }
                 check_positive("propellant.grains.density_kg_m3", g.density_kg_m3)?;
                 check_positive("propellant.grains.outer_radius_m", g.outer_radius_m)?;
-                check_non_negative(
-                    "propellant.grains.initial_inner_radius_m",
-                    g.initial_inner_radius_m,
-                )?;
+                check_non_negative("propellant.grains.initial_inner_radius_m", g.initial_inner_radius_m)?;
                 if g.initial_inner_radius_m >= g.outer_radius_m {
                     return Err(invalid(
                         "propellant.grains.initial_inner_radius_m",
@@ -664,10 +617,7 @@ impl EngBuilder {
 fn eng_number(token: &str, what: &str, line: usize) -> Result<f64, MotorError> {
     match token.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(MotorError::Eng {
-            line,
-            reason: format!("{what} `{token}` is not a finite number"),
-        }),
+        _ => Err(MotorError::Eng { line, reason: format!("{what} `{token}` is not a finite number") }),
     }
 }
 
@@ -675,10 +625,7 @@ fn eng_header(tokens: &[&str], line: usize) -> Result<EngBuilder, MotorError> {
     let non_negative = |i: usize, what: &str| -> Result<f64, MotorError> {
         let v = eng_number(tokens[i], what, line)?;
         if v < 0.0 {
-            return Err(MotorError::Eng {
-                line,
-                reason: format!("{what} {v} is negative"),
-            });
+            return Err(MotorError::Eng { line, reason: format!("{what} {v} is negative") });
         }
         Ok(v)
     };
@@ -690,9 +637,7 @@ fn eng_header(tokens: &[&str], line: usize) -> Result<EngBuilder, MotorError> {
         // OpenRocket's RASPMotorLoader rejects this too: the dry mass would be negative.
         return Err(MotorError::Eng {
             line,
-            reason: format!(
-                "propellant mass {propellant_mass_kg} kg exceeds the total mass {total_mass_kg} kg"
-            ),
+            reason: format!("propellant mass {propellant_mass_kg} kg exceeds the total mass {total_mass_kg} kg"),
         });
     }
     Ok(EngBuilder {
@@ -746,16 +691,10 @@ pub fn parse_eng(bytes: &[u8]) -> Result<Vec<EngMotor>, MotorError> {
                 let t = eng_number(tokens[0], "time (s)", line)?;
                 let f = eng_number(tokens[1], "thrust (N)", line)?;
                 if t < 0.0 {
-                    return Err(MotorError::Eng {
-                        line,
-                        reason: format!("time {t} s is negative"),
-                    });
+                    return Err(MotorError::Eng { line, reason: format!("time {t} s is negative") });
                 }
                 if f < 0.0 {
-                    return Err(MotorError::Eng {
-                        line,
-                        reason: format!("thrust {f} N is negative"),
-                    });
+                    return Err(MotorError::Eng { line, reason: format!("thrust {f} N is negative") });
                 }
                 match motor.points.last().copied() {
                     Some((t_prev, f_prev)) if t <= t_prev => {
@@ -768,9 +707,7 @@ pub fn parse_eng(bytes: &[u8]) -> Result<Vec<EngMotor>, MotorError> {
                         }
                         return Err(MotorError::Eng {
                             line,
-                            reason: format!(
-                                "time {t} s is not after the previous point's {t_prev} s"
-                            ),
+                            reason: format!("time {t} s is not after the previous point's {t_prev} s"),
                         });
                     }
                     _ => motor.points.push((t, f)),
@@ -785,9 +722,7 @@ pub fn parse_eng(bytes: &[u8]) -> Result<Vec<EngMotor>, MotorError> {
             n => {
                 return Err(MotorError::Eng {
                     line,
-                    reason: format!(
-                        "expected a 7-field motor header or a `time thrust` pair, found {n} fields"
-                    ),
+                    reason: format!("expected a 7-field motor header or a `time thrust` pair, found {n} fields"),
                 });
             }
         }
@@ -796,10 +731,7 @@ pub fn parse_eng(bytes: &[u8]) -> Result<Vec<EngMotor>, MotorError> {
         motors.push(done.finish()?);
     }
     if motors.is_empty() {
-        return Err(MotorError::Eng {
-            line: last_line.max(1),
-            reason: "no motor header in the file".to_owned(),
-        });
+        return Err(MotorError::Eng { line: last_line.max(1), reason: "no motor header in the file".to_owned() });
     }
     Ok(motors)
 }
@@ -843,23 +775,11 @@ mod tests {
     fn analytic_curve_prepends_origin_and_integrates_triangle() {
         let c = triangle();
         assert_eq!(c.knots_s(), &[0.0, 1.0, 3.0]);
-        assert!(
-            (c.total_impulse_ns() - 150.0).abs() < 1e-12,
-            "exact sum of two triangles"
-        );
+        assert!((c.total_impulse_ns() - 150.0).abs() < 1e-12, "exact sum of two triangles");
         // ∫0^0.5 100 t dt = 12.5; ∫ to 2 s = 50 + (100·1 − 25·1) = 125.
-        assert!(
-            (c.impulse_ns(0.5) - 12.5).abs() < 1e-12,
-            "closed form of the linear rise"
-        );
-        assert!(
-            (c.impulse_ns(2.0) - 125.0).abs() < 1e-12,
-            "closed form on the falling side"
-        );
-        assert!(
-            (c.thrust_n(2.0) - 50.0).abs() < 1e-12,
-            "linear interpolation midway down"
-        );
+        assert!((c.impulse_ns(0.5) - 12.5).abs() < 1e-12, "closed form of the linear rise");
+        assert!((c.impulse_ns(2.0) - 125.0).abs() < 1e-12, "closed form on the falling side");
+        assert!((c.thrust_n(2.0) - 50.0).abs() < 1e-12, "linear interpolation midway down");
         assert_eq!(c.thrust_n(-0.1), 0.0);
         assert_eq!(c.thrust_n(3.1), 0.0);
         assert_eq!(c.impulse_ns(10.0), 150.0);
@@ -879,58 +799,34 @@ mod tests {
             }
             let d = (c.impulse_ns(t + h) - c.impulse_ns(t - h)) / (2.0 * h);
             // Rounding of I ~ 50 N·s at 1e-16 over 2e-6 s gives ~1e-8 N.
-            assert!(
-                (d - c.thrust_n(t)).abs() < 1e-6,
-                "t = {t}: {d} vs {}",
-                c.thrust_n(t)
-            );
+            assert!((d - c.thrust_n(t)).abs() < 1e-6, "t = {t}: {d} vs {}", c.thrust_n(t));
         }
     }
 
     #[test]
     fn regress_curve_rejects_bad_points() {
-        assert!(
-            ThrustCurve::new(vec![(0.0, 1.0)]).is_err(),
-            "one point at 0 is no curve"
-        );
-        assert!(
-            ThrustCurve::new(vec![(0.5, 1.0)]).is_ok(),
-            "one point after 0 gains (0, 0)"
-        );
+        assert!(ThrustCurve::new(vec![(0.0, 1.0)]).is_err(), "one point at 0 is no curve");
+        assert!(ThrustCurve::new(vec![(0.5, 1.0)]).is_ok(), "one point after 0 gains (0, 0)");
         assert!(ThrustCurve::new(vec![]).is_err());
         assert!(ThrustCurve::new(vec![(0.0, 1.0), (0.0, 2.0)]).is_err());
         assert!(ThrustCurve::new(vec![(0.0, 1.0), (1.0, -2.0)]).is_err());
         assert!(ThrustCurve::new(vec![(-1.0, 1.0), (1.0, 2.0)]).is_err());
         assert!(ThrustCurve::new(vec![(0.0, f64::NAN), (1.0, 2.0)]).is_err());
         let err = ThrustCurve::new(vec![(0.0, 0.0), (1.0, 2.0), (0.5, 1.0)]).unwrap_err();
-        assert_eq!(
-            err.to_string(),
-            "thrust_curve[2]: time 0.5 s is not after the previous point's 1 s"
-        );
+        assert_eq!(err.to_string(), "thrust_curve[2]: time 0.5 s is not after the previous point's 1 s");
     }
 
     /// The mass left is m0(1 − I/I_total) and ṁ = −F/c with c = I_total/m0.
     #[test]
     fn analytic_lumped_mass_and_flow() {
-        let m = motor(Propellant::Lumped {
-            mass_kg: 0.3,
-            cg_m: 0.4,
-            length_m: 0.5,
-            radius_m: 0.03,
-        });
+        let m = motor(Propellant::Lumped { mass_kg: 0.3, cg_m: 0.4, length_m: 0.5, radius_m: 0.03 });
         m.validate().unwrap();
-        assert!(
-            (m.exhaust_velocity_m_s() - 500.0).abs() < 1e-12,
-            "150 N·s / 0.3 kg"
-        );
+        assert!((m.exhaust_velocity_m_s() - 500.0).abs() < 1e-12, "150 N·s / 0.3 kg");
         let s = m.propellant_at(2.0);
         assert!((s.mass_kg - 0.3 * (1.0 - 125.0 / 150.0)).abs() < 1e-15);
         assert!((s.mdot_kg_s + 50.0 / 500.0).abs() < 1e-15);
         let i_t = s.mass_kg * (3.0 * 0.03f64.powi(2) + 0.25) / 12.0;
-        assert!(
-            (s.inertia_transverse_kgm2 - i_t).abs() < 1e-15,
-            "solid cylinder"
-        );
+        assert!((s.inertia_transverse_kgm2 - i_t).abs() < 1e-15, "solid cylinder");
         assert!((s.inertia_axial_kgm2 - 0.5 * s.mass_kg * 0.0009).abs() < 1e-15);
         assert_eq!(m.propellant_at(-1.0).mass_kg, 0.3);
         assert_eq!(m.propellant_at(-1.0).mdot_kg_s, 0.0);
@@ -956,10 +852,7 @@ mod tests {
     fn analytic_grain_geometry_inverts_volume() {
         let g = grains();
         let m0 = g.initial_mass_kg();
-        assert!(
-            (m0 - 2.955911961392022).abs() < 1e-12,
-            "RocketPy Calisto propellant_initial_mass"
-        );
+        assert!((m0 - 2.955911961392022).abs() < 1e-12, "RocketPy Calisto propellant_initial_mass");
         for k in 0..=100 {
             let m = m0 * f64::from(k) / 100.0;
             let (r, h) = g.inner_radius_and_height_m(m);
@@ -968,15 +861,9 @@ mod tests {
             assert!((0.015..=0.033).contains(&r));
         }
         // A grain short enough to burn out through its ends: h0/2 < r_o − r_i0.
-        let short = Grains {
-            initial_height_m: 0.01,
-            ..grains()
-        };
+        let short = Grains { initial_height_m: 0.01, ..grains() };
         let (r, h) = short.inner_radius_and_height_m(0.0);
-        assert!(
-            (r - 0.02).abs() < 1e-15 && h.abs() < 1e-15,
-            "ends meet at r_i0 + h0/2"
-        );
+        assert!((r - 0.02).abs() < 1e-15 && h.abs() < 1e-15, "ends meet at r_i0 + h0/2");
     }
 
     /// Newton's method converges quadratically, so the safeguarded solve needs only a handful of
@@ -985,14 +872,8 @@ mod tests {
     fn analytic_grain_solve_takes_few_steps() {
         for g in [
             grains(),
-            Grains {
-                initial_height_m: 0.01,
-                ..grains()
-            },
-            Grains {
-                initial_inner_radius_m: 0.0,
-                ..grains()
-            },
+            Grains { initial_height_m: 0.01, ..grains() },
+            Grains { initial_inner_radius_m: 0.0, ..grains() },
         ] {
             let r0 = g.initial_inner_radius_m;
             let r_end = g.burnout_inner_radius_m();
@@ -1021,31 +902,19 @@ mod tests {
         let p: f64 = 0.125;
         let own = 5.0 * mg * ((0.033f64.powi(2) + 0.015f64.powi(2)) / 4.0 + 0.12f64.powi(2) / 12.0);
         let steiner = mg * p * p * (4.0 + 1.0 + 0.0 + 1.0 + 4.0);
-        assert!(
-            (it - (own + steiner)).abs() < 1e-14,
-            "{it} vs {}",
-            own + steiner
-        );
+        assert!((it - (own + steiner)).abs() < 1e-14, "{it} vs {}", own + steiner);
         assert!((ia - 0.5 * m * (0.033f64.powi(2) + 0.015f64.powi(2))).abs() < 1e-15);
     }
 
     #[test]
     fn regress_thrust_at_pressure_follows_rocketpy() {
         let mut m = motor(Propellant::Grains(grains()));
-        assert_eq!(
-            m.thrust_at_pressure_n(2.0, 50_000.0),
-            50.0,
-            "no reference pressure"
-        );
+        assert_eq!(m.thrust_at_pressure_n(2.0, 50_000.0), 50.0, "no reference pressure");
         m.reference_pressure_pa = Some(101_325.0);
         let a = PI * 0.02 * 0.02;
         let f = m.thrust_at_pressure_n(2.0, 50_000.0);
         assert!((f - (50.0 + 51_325.0 * a)).abs() < 1e-12);
-        assert_eq!(
-            m.thrust_at_pressure_n(3.5, 50_000.0),
-            0.0,
-            "no correction after burnout"
-        );
+        assert_eq!(m.thrust_at_pressure_n(3.5, 50_000.0), 0.0, "no correction after burnout");
         assert_eq!(m.thrust_at_pressure_n(2.99999, 1e9), 0.0, "floored at zero");
     }
 
@@ -1059,19 +928,11 @@ mod tests {
         );
         let mut m = motor(Propellant::Grains(grains()));
         m.dry_mass_kg = -1.0;
-        assert_eq!(
-            m.validate().unwrap_err().to_string(),
-            "dry_mass_kg: must not be negative, got -1"
-        );
+        assert_eq!(m.validate().unwrap_err().to_string(), "dry_mass_kg: must not be negative, got -1");
         m.dry_mass_kg = 0.0;
         m.curve = ThrustCurve::new(vec![(0.0, 0.0), (1.0, 0.0)]).unwrap();
         assert!(matches!(m.validate(), Err(MotorError::Invalid { field, .. }) if field == "curve"));
-        let lumped = Propellant::Lumped {
-            mass_kg: 0.0,
-            cg_m: 0.0,
-            length_m: 0.1,
-            radius_m: 0.01,
-        };
+        let lumped = Propellant::Lumped { mass_kg: 0.0, cg_m: 0.0, length_m: 0.1, radius_m: 0.01 };
         assert!(
             matches!(motor(lumped).validate(), Err(MotorError::Invalid { field, .. }) if field == "propellant.mass_kg")
         );
@@ -1087,11 +948,7 @@ mod tests {
         assert!((motors[0].diameter_m - 0.018).abs() < 1e-15);
         assert_eq!(motors[1].manufacturer, "Estés Co");
         assert_eq!(motors[1].delays, "0-4-6");
-        assert_eq!(
-            motors[1].curve.knots_s(),
-            &[0.0, 0.5, 0.9],
-            "duplicate t = 0 and repeats dropped"
-        );
+        assert_eq!(motors[1].curve.knots_s(), &[0.0, 0.5, 0.9], "duplicate t = 0 and repeats dropped");
         assert_eq!(motors[1].curve.thrusts_n()[0], 2.0);
     }
 
@@ -1100,26 +957,17 @@ mod tests {
         let e = parse_eng(b"A8 18 70 3-5 0.0033 0.01635 Estes\n0.1 5\n0.05 3\n").unwrap_err();
         assert_eq!(
             e,
-            MotorError::Eng {
-                line: 3,
-                reason: "time 0.05 s is not after the previous point's 0.1 s".into()
-            }
+            MotorError::Eng { line: 3, reason: "time 0.05 s is not after the previous point's 0.1 s".into() }
         );
         let e = parse_eng(b";x\n0.1 5\n").unwrap_err();
         assert!(matches!(e, MotorError::Eng { line: 2, .. }));
         let e = parse_eng(b"A8 18 70 3-5 0.0033 0.01635 Estes\n0.1 5 6\n").unwrap_err();
         assert!(matches!(e, MotorError::Eng { line: 2, .. }));
         let e = parse_eng(b"A8 18 x 3-5 0.0033 0.01635 Estes\n0.1 5\n").unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "line 1: length (mm) `x` is not a finite number"
-        );
+        assert_eq!(e.to_string(), "line 1: length (mm) `x` is not a finite number");
         let e = parse_eng(b"; only comments\n\n").unwrap_err();
         assert!(matches!(e, MotorError::Eng { .. }));
         let e = parse_eng(b"A8 18 70 3-5 0.0033 0.01635 Estes\n\n").unwrap_err();
-        assert!(
-            matches!(e, MotorError::Eng { line: 1, .. }),
-            "a header without points: {e}"
-        );
+        assert!(matches!(e, MotorError::Eng { line: 1, .. }), "a header without points: {e}");
     }
 }

@@ -148,9 +148,7 @@ impl<const N: usize> Step<N> {
     #[inline(always)]
     fn poly(&self, i: usize, theta: f64) -> f64 {
         let theta1 = 1.0 - theta;
-        self.y0[i]
-            + theta
-                * (self.dy[i] + theta1 * (self.c3[i] + theta * (self.c4[i] + theta1 * self.c5[i])))
+        self.y0[i] + theta * (self.dy[i] + theta1 * (self.c3[i] + theta * (self.c4[i] + theta1 * self.c5[i])))
     }
 }
 
@@ -239,12 +237,7 @@ impl<const N: usize> Stepper<N> {
     /// A stepper for `method`. The first adaptive step is chosen by Hairer's starting-step
     /// algorithm on the first call of `step` after `new` or `restart`.
     pub fn new(method: Method) -> Self {
-        Self {
-            method,
-            h_next: None,
-            err_old: ERR_OLD_MIN,
-            evaluations: 0,
-        }
+        Self { method, h_next: None, err_old: ERR_OLD_MIN, evaluations: 0 }
     }
 
     /// The method and settings this stepper was made with.
@@ -305,9 +298,7 @@ impl<const N: usize> Stepper<N> {
                 *out = self.rk4(sys, t, y, f0, h, t1)?;
                 Ok(())
             }
-            Method::DormandPrince54 { rtol, atol } => {
-                self.dp54_adaptive(sys, t, y, f0, t_max, rtol, atol, out)
-            }
+            Method::DormandPrince54 { rtol, atol } => self.dp54_adaptive(sys, t, y, f0, t_max, rtol, atol, out),
         }
     }
 
@@ -421,18 +412,7 @@ impl<const N: usize> Stepper<N> {
             c3[i] = h * f0[i] - dy[i];
             c4[i] = dy[i] - h * f1[i] - c3[i];
         }
-        Ok(Step {
-            t0: t,
-            t1,
-            y0: *y,
-            y1,
-            f1,
-            h,
-            dy,
-            c3,
-            c4,
-            c5: [0.0; N],
-        })
+        Ok(Step { t0: t, t1, y0: *y, y1, f1, h, dy, c3, c4, c5: [0.0; N] })
     }
 
     /// Adaptive DP54: trial steps until one passes the error test.
@@ -486,11 +466,7 @@ impl<const N: usize> Stepper<N> {
             // Rejected (or a non-finite error, which `err <= 1` also rejects): shrink by the
             // same formula without the PI term, at most by FAC_MIN (dopri5.f).
             rejected = true;
-            let fac = if err.is_finite() {
-                (SAFETY * err.powf(-ALPHA)).max(FAC_MIN)
-            } else {
-                FAC_MIN
-            };
+            let fac = if err.is_finite() { (SAFETY * err.powf(-ALPHA)).max(FAC_MIN) } else { FAC_MIN };
             h = h_try * fac.min(1.0);
         }
     }
@@ -525,19 +501,13 @@ impl<const N: usize> Stepper<N> {
         }
         self.call(sys, t + C5 * h, &ys, &mut k.k5)?;
         for i in 0..N {
-            ys[i] = y[i]
-                + h * (A61 * k.k1[i]
-                    + A62 * k.k2[i]
-                    + A63 * k.k3[i]
-                    + A64 * k.k4[i]
-                    + A65 * k.k5[i]);
+            ys[i] = y[i] + h * (A61 * k.k1[i] + A62 * k.k2[i] + A63 * k.k3[i] + A64 * k.k4[i] + A65 * k.k5[i]);
         }
         // c6 = 1: the sixth stage is at the step's end, t1 exactly when landing on t_max.
         self.call(sys, t1, &ys, &mut k.k6)?;
         // Local extrapolation: the fifth-order solution is propagated (HNW 1993, II.5).
         for i in 0..N {
-            k.y1[i] = y[i]
-                + h * (B1 * k.k1[i] + B3 * k.k3[i] + B4 * k.k4[i] + B5 * k.k5[i] + B6 * k.k6[i]);
+            k.y1[i] = y[i] + h * (B1 * k.k1[i] + B3 * k.k3[i] + B4 * k.k4[i] + B5 * k.k5[i] + B6 * k.k6[i]);
         }
         let y1 = k.y1;
         self.call_as::<S, true>(sys, t1, &y1, &mut k.k7)?;
@@ -567,11 +537,7 @@ impl<const N: usize> Stepper<N> {
         let n = N.max(1) as f64;
         let (d0, d1) = ((d0 / n).sqrt(), (d1 / n).sqrt());
         // (b) A first guess: the step in which an Euler step changes y by 1% of its size.
-        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
         h0 = h0.min(span);
         // (c) An explicit Euler step, and (d) an estimate of the second derivative from it.
         let mut y1 = [0.0; N];
@@ -589,11 +555,7 @@ impl<const N: usize> Stepper<N> {
         // (e) h1 with h1^(p+1)·max(d1, d2) = 0.01, p + 1 = 5 for the fourth-order error
         // estimate; (f) at most 100·h0.
         let dmax = d1.max(d2);
-        let h1 = if dmax <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / dmax).powf(0.2)
-        };
+        let h1 = if dmax <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / dmax).powf(0.2) };
         let h = (100.0 * h0).min(h1).min(span);
         // A non-finite derivative gives a NaN here; fall back to the first guess, so that the
         // error test, not this estimate, is what rejects the step.
@@ -639,16 +601,7 @@ impl<const N: usize> Stages<N> {
     #[inline]
     fn new(f0: &[f64; N]) -> Self {
         let z = [0.0; N];
-        Self {
-            k1: *f0,
-            k2: z,
-            k3: z,
-            k4: z,
-            k5: z,
-            k6: z,
-            k7: z,
-            y1: z,
-        }
+        Self { k1: *f0, k2: z, k3: z, k4: z, k5: z, k6: z, k7: z, y1: z }
     }
 
     /// The RMS norm of the embedded error estimate e = h·Σ e_i k_i, each component scaled by
@@ -711,14 +664,7 @@ const BISECT_MAX_ITER: usize = 2200;
 /// max(tol_s, 4ε|x|). If `fa` and `fb` have the same sign (or either is NaN) it returns `b`.
 /// Brent's iteration is capped at 100 steps, after which bisection finishes the bracket, so it
 /// always ends.
-pub fn find_root(
-    mut f: impl FnMut(f64) -> f64,
-    a: f64,
-    b: f64,
-    fa: f64,
-    fb: f64,
-    tol_s: f64,
-) -> f64 {
+pub fn find_root(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64, tol_s: f64) -> f64 {
     if fa == 0.0 {
         return a;
     }
@@ -855,11 +801,7 @@ mod tests {
         let slope0 = (s.eval_component(0, s.t0 + d) - s.eval_component(0, s.t0 - d)) / (2.0 * d);
         let slope1 = (s.eval_component(0, s.t1 + d) - s.eval_component(0, s.t1 - d)) / (2.0 * d);
         assert!((slope0 - -1.0).abs() < 1e-8, "slope at t0 {slope0}");
-        assert!(
-            (slope1 - s.f1[0]).abs() < 1e-8,
-            "slope at t1 {slope1} vs {}",
-            s.f1[0]
-        );
+        assert!((slope1 - s.f1[0]).abs() < 1e-8, "slope at t1 {slope1} vs {}", s.f1[0]);
         assert_eq!(s.eval(s.t1), s.y1);
         assert_eq!(s.eval(s.t0), s.y0);
     }
@@ -877,16 +819,11 @@ mod tests {
                 Ok(())
             }
         }
-        let m = Method::DormandPrince54 {
-            rtol: 1e-6,
-            atol: 1e-6,
-        };
+        let m = Method::DormandPrince54 { rtol: 1e-6, atol: 1e-6 };
         let mut s1 = Stepper::<1>::new(m);
         let mut s2 = Stepper::<2>::new(m);
         let a = s1.step(&mut Decay, 0.0, &[1.0], &[-1.0], 5.0).unwrap();
-        let b = s2
-            .step(&mut Decay2, 0.0, &[1.0, 1.0], &[-1.0, -1.0], 5.0)
-            .unwrap();
+        let b = s2.step(&mut Decay2, 0.0, &[1.0, 1.0], &[-1.0, -1.0], 5.0).unwrap();
         // Same arithmetic on each component: bit-equal steps are expected.
         assert_eq!(a.t1, b.t1);
         assert_eq!(a.y1[0], b.y1[1]);

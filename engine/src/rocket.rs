@@ -120,10 +120,9 @@ fn nose_radius_and_slope(shape: NoseShape, length: f64, base_radius: f64, x: f64
         NoseShape::Haack { c } => haack_radius_and_slope(r, l, u, c),
         // r = R (2u − K′u²)/(2 − K′), so r′ = R (2 − 2K′u)/((2 − K′) L) (Crowell 1996,
         // parabolic series).
-        NoseShape::Parabolic { k } => (
-            r * (2.0 * u - k * u * u) / (2.0 - k),
-            r * (2.0 - 2.0 * k * u) / ((2.0 - k) * l),
-        ),
+        NoseShape::Parabolic { k } => {
+            (r * (2.0 * u - k * u * u) / (2.0 - k), r * (2.0 - 2.0 * k * u) / ((2.0 - k) * l))
+        }
         // r = R uⁿ, so r′ = n r/x (Crowell 1996, power series).
         NoseShape::PowerSeries { n } => {
             let radius = r * u.powf(n);
@@ -157,9 +156,7 @@ fn haack_radius_and_slope(r: f64, l: f64, u: f64, c: f64) -> (f64, f64) {
         phi * p2
             * (1.0 / 6.0
                 - p2 * (1.0 / 120.0
-                    - p2 * (1.0 / 5040.0
-                        - p2 * (1.0 / 362_880.0
-                            - p2 * (1.0 / 39_916_800.0 - p2 / 6_227_020_800.0)))))
+                    - p2 * (1.0 / 5040.0 - p2 * (1.0 / 362_880.0 - p2 * (1.0 / 39_916_800.0 - p2 / 6_227_020_800.0)))))
             / 2.0
     } else {
         th - sin * cos
@@ -179,10 +176,7 @@ pub fn nose_volume_fraction(shape: NoseShape, length: f64, base_radius: f64) -> 
         NoseShape::Ogive => {
             // V = π [L ρ² − L³/3 − (ρ − R) ρ² asin(L/ρ)] (integral of the tangent-ogive arc).
             let rho = (r * r + l * l) / (2.0 * r);
-            let v = PI
-                * (l * rho * rho
-                    - l * l * l / 3.0
-                    - (rho - r) * rho * rho * (l / rho).min(1.0).asin());
+            let v = PI * (l * rho * rho - l * l * l / 3.0 - (rho - r) * rho * rho * (l / rho).min(1.0).asin());
             v / (PI * r * r * l)
         }
         NoseShape::VonKarman => 0.5,
@@ -357,17 +351,8 @@ pub struct MassOverride {
 
 impl MassOverride {
     /// From principal moments about the centre of mass: two transverse and the axial.
-    pub fn principal(
-        mass_kg: f64,
-        cg_station_m: f64,
-        transverse_kg_m2: [f64; 2],
-        axial_kg_m2: f64,
-    ) -> Self {
-        Self {
-            mass_kg,
-            cg_station_m,
-            inertia_cg: Mat3::diag(transverse_kg_m2[0], transverse_kg_m2[1], axial_kg_m2),
-        }
+    pub fn principal(mass_kg: f64, cg_station_m: f64, transverse_kg_m2: [f64; 2], axial_kg_m2: f64) -> Self {
+        Self { mass_kg, cg_station_m, inertia_cg: Mat3::diag(transverse_kg_m2[0], transverse_kg_m2[1], axial_kg_m2) }
     }
 }
 
@@ -381,10 +366,7 @@ pub struct Airframe {
 }
 
 fn invalid(path: impl Into<String>, reason: impl Into<String>) -> RocketError {
-    RocketError::Invalid {
-        path: path.into(),
-        reason: reason.into(),
-    }
+    RocketError::Invalid { path: path.into(), reason: reason.into() }
 }
 
 /// Checks that `v` is finite and positive.
@@ -401,39 +383,22 @@ fn non_negative(path: &str, field: &str, v: f64) -> Result<(), RocketError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(invalid(
-            format!("{path}.{field}"),
-            "must be finite and >= 0",
-        ))
+        Err(invalid(format!("{path}.{field}"), "must be finite and >= 0"))
     }
 }
 
-fn check_part_mass(
-    path: &str,
-    mass: &PartMass,
-    length_m: f64,
-    is_fin: bool,
-) -> Result<(), RocketError> {
+fn check_part_mass(path: &str, mass: &PartMass, length_m: f64, is_fin: bool) -> Result<(), RocketError> {
     let path = format!("{path}.mass");
     match *mass {
-        PartMass::Given {
-            mass_kg,
-            cg_from_fore_m,
-        } => {
+        PartMass::Given { mass_kg, cg_from_fore_m } => {
             non_negative(&path, "mass_kg", mass_kg)?;
             if let Some(cg) = cg_from_fore_m {
                 if !(cg.is_finite() && (0.0..=length_m).contains(&cg)) {
-                    return Err(invalid(
-                        format!("{path}.cg_from_fore_m"),
-                        "must lie on the part",
-                    ));
+                    return Err(invalid(format!("{path}.cg_from_fore_m"), "must lie on the part"));
                 }
             }
         }
-        PartMass::Material {
-            density_kg_m3,
-            wall_thickness_m,
-        } => {
+        PartMass::Material { density_kg_m3, wall_thickness_m } => {
             non_negative(&path, "density_kg_m3", density_kg_m3)?;
             match (wall_thickness_m, is_fin) {
                 (Some(_), true) => {
@@ -465,15 +430,9 @@ fn check_component(path: &str, c: &Component) -> Result<(), RocketError> {
                 }
             };
             match n.shape {
-                NoseShape::Haack { c } => {
-                    in_range("c", c, 0.0, 2.0 / 3.0, false, "must be in [0, 2/3]")?
-                }
-                NoseShape::Parabolic { k } => {
-                    in_range("k", k, 0.0, 1.0, false, "must be in [0, 1]")?
-                }
-                NoseShape::PowerSeries { n } => {
-                    in_range("n", n, 0.0, 1.0, true, "must be in (0, 1]")?
-                }
+                NoseShape::Haack { c } => in_range("c", c, 0.0, 2.0 / 3.0, false, "must be in [0, 2/3]")?,
+                NoseShape::Parabolic { k } => in_range("k", k, 0.0, 1.0, false, "must be in [0, 1]")?,
+                NoseShape::PowerSeries { n } => in_range("n", n, 0.0, 1.0, true, "must be in (0, 1]")?,
                 _ => {}
             }
             check_part_mass(path, &n.mass, n.length_m, false)
@@ -501,20 +460,14 @@ fn check_component(path: &str, c: &Component) -> Result<(), RocketError> {
             }
             non_negative(path, "thickness_m", f.thickness_m)?;
             if !(f.cant_rad.is_finite() && f.cant_rad.abs() < PI / 4.0) {
-                return Err(invalid(
-                    format!("{path}.cant_rad"),
-                    "must be finite and within ±π/4",
-                ));
+                return Err(invalid(format!("{path}.cant_rad"), "must be finite and within ±π/4"));
             }
             positive(path, "body_radius_m", f.body_radius_m)?;
             if let Some(s) = f.section_lift_slope_per_rad {
                 positive(path, "section_lift_slope_per_rad", s)?;
             }
             if matches!(f.mass, PartMass::Material { .. }) && f.thickness_m <= 0.0 {
-                return Err(invalid(
-                    format!("{path}.thickness_m"),
-                    "must be > 0 for a mass from a material",
-                ));
+                return Err(invalid(format!("{path}.thickness_m"), "must be > 0 for a mass from a material"));
             }
             let axial_extent = f.root_chord_m.max(f.sweep_m + f.tip_chord_m) - f.sweep_m.min(0.0);
             check_part_mass(path, &f.mass, axial_extent, true)
@@ -554,10 +507,7 @@ fn check_override(o: &MassOverride) -> Result<(), RocketError> {
     }
     let sum = e.sum();
     if e.iter().any(|&v| v > (sum - v) * (1.0 + 1e-9)) {
-        return Err(invalid(
-            ipath,
-            "each principal moment must not exceed the sum of the other two",
-        ));
+        return Err(invalid(ipath, "each principal moment must not exceed the sum of the other two"));
     }
     Ok(())
 }
@@ -566,56 +516,35 @@ impl Airframe {
     /// Checks every field and builds the airframe. `components` run from the nose tip; at
     /// least one is a nose cone, body tube or transition; a nose cone may only be the first of
     /// those.
-    pub fn new(
-        components: Vec<Placed>,
-        mass_override: Option<MassOverride>,
-    ) -> Result<Self, RocketError> {
+    pub fn new(components: Vec<Placed>, mass_override: Option<MassOverride>) -> Result<Self, RocketError> {
         let mut body_parts = 0usize;
         for (i, p) in components.iter().enumerate() {
             let path = format!("components[{i}]");
             if !(p.station_m.is_finite() && p.station_m >= 0.0) {
-                return Err(invalid(
-                    format!("{path}.station_m"),
-                    "must be finite and >= 0",
-                ));
+                return Err(invalid(format!("{path}.station_m"), "must be finite and >= 0"));
             }
             check_component(&path, &p.component)?;
             match p.component {
                 Component::NoseCone(_) if body_parts > 0 => {
-                    return Err(invalid(
-                        path,
-                        "a nose cone must be the first body component",
-                    ));
+                    return Err(invalid(path, "a nose cone must be the first body component"));
                 }
-                Component::NoseCone(_) | Component::BodyTube(_) | Component::Transition(_) => {
-                    body_parts += 1
-                }
+                Component::NoseCone(_) | Component::BodyTube(_) | Component::Transition(_) => body_parts += 1,
                 _ => {}
             }
         }
         if body_parts == 0 {
-            return Err(invalid(
-                "components",
-                "needs at least one nose cone, body tube or transition",
-            ));
+            return Err(invalid("components", "needs at least one nose cone, body tube or transition"));
         }
         if let Some(o) = &mass_override {
             check_override(o)?;
         }
-        let mut airframe = Self {
-            components,
-            mass_override,
-            computed: None,
-        };
+        let mut airframe = Self { components, mass_override, computed: None };
         if mass_override.is_none() {
             airframe.computed = Some(airframe.computed_mass_properties());
         }
         // Every part's mass is finite and non-negative once checked, so the sum is too.
         if mass_override.is_none() && airframe.computed_mass_properties().mass_kg <= 0.0 {
-            return Err(invalid(
-                "components",
-                "total mass must be > 0 without a mass override",
-            ));
+            return Err(invalid("components", "total mass must be > 0 without a mass override"));
         }
         Ok(airframe)
     }
@@ -634,11 +563,7 @@ impl Airframe {
     /// the sum of the parts with their parallel-axis (Steiner) terms.
     pub fn mass_properties(&self) -> RigidBody {
         match &self.mass_override {
-            Some(o) => RigidBody {
-                mass_kg: o.mass_kg,
-                cg_station_m: o.cg_station_m,
-                inertia_cg: o.inertia_cg,
-            },
+            Some(o) => RigidBody { mass_kg: o.mass_kg, cg_station_m: o.cg_station_m, inertia_cg: o.inertia_cg },
             None => self.computed_mass_properties(),
         }
     }
@@ -706,8 +631,7 @@ impl Airframe {
                     name: format!("nose cone (components[{i}])"),
                     // CNα = 2 A_base/A_ref (Barrowman 1967, ch. 3; Niskanen 2013, ch. 3).
                     cn_alpha: MachTable::constant(2.0 * PI * n.base_radius_m.powi(2) / a_ref),
-                    station_m: p.station_m
-                        + nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
+                    station_m: p.station_m + nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
                 }),
                 Component::Transition(t) if t.fore_radius_m != t.aft_radius_m => {
                     out.push(LiftSurface {
@@ -740,12 +664,7 @@ impl Airframe {
     /// reference area and length (Barrowman 1967, roll forcing and damping, by strip theory;
     /// RocketPy 1.13.0 `Fins.evaluate_roll_parameters`); `None` without fin sets. Fins without
     /// cant give C_l0 = 0 and still damp.
-    pub fn roll_at_mach(
-        &self,
-        reference_area_m2: f64,
-        reference_length_m: f64,
-        mach: f64,
-    ) -> Option<Roll> {
+    pub fn roll_at_mach(&self, reference_area_m2: f64, reference_length_m: f64, mach: f64) -> Option<Roll> {
         let (a, d) = (reference_area_m2, reference_length_m);
         let mut roll: Option<Roll> = None;
         for p in &self.components {
@@ -755,18 +674,13 @@ impl Airframe {
                 let cna1 = fin_single_cn_alpha(&f, &g, a, mach);
                 // Each fin's normal force q A CNα1 δ acts at the mean aerodynamic chord, Yma + r
                 // from the axis: C_l0 = K_f n CNα1 δ (Yma + r)/d.
-                let c_l0 =
-                    g.k_roll_forcing * n * cna1 * f.cant_rad * (g.y_mac + f.body_radius_m) / d;
+                let c_l0 = g.k_roll_forcing * n * cna1 * f.cant_rad * (g.y_mac + f.body_radius_m) / d;
                 // A strip at radius ρ meets the air at p ρ/V; its force per unit fin area has
                 // the slope CNα1 A/A_f, so the moment is K_d n q (p/V) CNα1 (A/A_f) cos δ ∫c ρ² dρ.
                 // Written as q A d C_lp p d/(2V): C_lp = −2 K_d n CNα1 cos δ G/(A_f d²).
                 let c_lp =
-                    -2.0 * g.k_roll_damping * n * cna1 * f.cant_rad.cos() * g.roll_constant_m4
-                        / (g.area_m2 * d * d);
-                let r = roll.get_or_insert(Roll {
-                    c_l0: 0.0,
-                    c_lp: 0.0,
-                });
+                    -2.0 * g.k_roll_damping * n * cna1 * f.cant_rad.cos() * g.roll_constant_m4 / (g.area_m2 * d * d);
+                let r = roll.get_or_insert(Roll { c_l0: 0.0, c_lp: 0.0 });
                 r.c_l0 += c_l0;
                 r.c_lp += c_lp;
             }
@@ -778,12 +692,8 @@ impl Airframe {
 /// The centre of pressure of lift surfaces at Mach `mach`: Σ CNα s / Σ CNα, m aft of the nose
 /// tip (Barrowman 1967, ch. 3); `None` when the slopes sum to zero.
 pub fn cp_station_m(surfaces: &[LiftSurface], mach: f64) -> Option<f64> {
-    let (sum, moment) = surfaces.iter().fold((0.0, 0.0), |(s, m), l| {
-        (
-            s + l.cn_alpha.at(mach),
-            m + l.cn_alpha.at(mach) * l.station_m,
-        )
-    });
+    let (sum, moment) =
+        surfaces.iter().fold((0.0, 0.0), |(s, m), l| (s + l.cn_alpha.at(mach), m + l.cn_alpha.at(mach) * l.station_m));
     (sum != 0.0 && sum.is_finite()).then(|| moment / sum)
 }
 
@@ -826,13 +736,7 @@ struct FinGeometry {
 
 impl FinGeometry {
     fn of(f: &FinSet) -> Self {
-        let (a, b, s, m, r) = (
-            f.root_chord_m,
-            f.tip_chord_m,
-            f.span_m,
-            f.sweep_m,
-            f.body_radius_m,
-        );
+        let (a, b, s, m, r) = (f.root_chord_m, f.tip_chord_m, f.span_m, f.sweep_m, f.body_radius_m);
         let area = (a + b) * s / 2.0;
         let mid_chord_sweep_rad = ((m + 0.5 * b - 0.5 * a) / s).atan();
         let tau = (s + r) / r;
@@ -843,8 +747,7 @@ impl FinGeometry {
         let k_lift = 1.0 + 1.0 / tau;
         let k_roll_damping = 1.0
             + ((tau - lambda) / tau - (1.0 - lambda) / (tau - 1.0) * tau.ln())
-                / ((tau + 1.0) * (tau - lambda) / 2.0
-                    - (1.0 - lambda) * (tau.powi(3) - 1.0) / (3.0 * (tau - 1.0)));
+                / ((tau + 1.0) * (tau - lambda) / 2.0 - (1.0 - lambda) * (tau.powi(3) - 1.0) / (3.0 * (tau - 1.0)));
         let t2 = tau * tau;
         let asn = ((t2 - 1.0) / (t2 + 1.0)).asin();
         let k_roll_forcing = (PI * PI / 4.0 * (tau + 1.0).powi(2) / t2
@@ -860,9 +763,7 @@ impl FinGeometry {
             cos_mid_chord_sweep: mid_chord_sweep_rad.cos(),
             y_mac: s / 3.0 * (a + 2.0 * b) / (a + b),
             // ∫_0^s (a + (b − a)η/s)(r + η)² dη, integrated by hand.
-            roll_constant_m4: ((a + 3.0 * b) * s.powi(3)
-                + 4.0 * (a + 2.0 * b) * r * s * s
-                + 6.0 * (a + b) * s * r * r)
+            roll_constant_m4: ((a + 3.0 * b) * s.powi(3) + 4.0 * (a + 2.0 * b) * r * s * s + 6.0 * (a + b) * s * r * r)
                 / 12.0,
             k_lift,
             k_roll_forcing,
@@ -965,10 +866,7 @@ fn fin_mach_grid() -> Vec<f64> {
 fn fin_lift_table(f: &FinSet, a_ref: f64) -> MachTable {
     let mach = fin_mach_grid();
     let g = FinGeometry::of(f);
-    let value = mach
-        .iter()
-        .map(|&m| fin_set_cn_alpha_of(f, &g, a_ref, m))
-        .collect();
+    let value = mach.iter().map(|&m| fin_set_cn_alpha_of(f, &g, a_ref, m)).collect();
     // The grid is strictly increasing and non-negative and the slopes finite for a checked
     // fin set, so the table cannot be refused; the constant fallback is unreachable.
     MachTable::new("fin set cn_alpha", mach, value).unwrap_or_else(|_| MachTable::constant(0.0))
@@ -1051,19 +949,11 @@ const OPENING_ITERATIONS: usize = 60;
 /// transition is integrated on x = L u in one panel, because its integrands are polynomials of
 /// degree at most 4 in x, which the ten-point rule integrates exactly. A thick wall's opening
 /// is a panel end as well. Each point costs one evaluation of the profile.
-fn revolution<F: Fn(f64) -> (f64, f64)>(
-    profile: F,
-    length: f64,
-    wall: Wall,
-    graded: bool,
-) -> AxialMoments {
+fn revolution<F: Fn(f64) -> (f64, f64)>(profile: F, length: f64, wall: Wall, graded: bool) -> AxialMoments {
     // x and dx/du on the chosen coordinate.
     let map = |u: f64| {
         if graded {
-            (
-                length * u * u * (3.0 - 2.0 * u),
-                6.0 * length * u * (1.0 - u),
-            )
+            (length * u * u * (3.0 - 2.0 * u), 6.0 * length * u * (1.0 - u))
         } else {
             (length * u, length)
         }
@@ -1154,17 +1044,8 @@ impl SliceSums {
 
     /// The moments, the transverse inertia carried to the centroid (parallel-axis theorem).
     fn moments(&self, length: f64) -> AxialMoments {
-        let x_c = if self.m0 > 0.0 {
-            self.m1 / self.m0
-        } else {
-            length / 2.0
-        };
-        AxialMoments {
-            mass: self.m0,
-            x_c,
-            axial: self.ja,
-            transverse_c: self.jt + self.m2 - self.m0 * x_c * x_c,
-        }
+        let x_c = if self.m0 > 0.0 { self.m1 / self.m0 } else { length / 2.0 };
+        AxialMoments { mass: self.m0, x_c, axial: self.ja, transverse_c: self.jt + self.m2 - self.m0 * x_c * x_c }
     }
 }
 
@@ -1192,22 +1073,12 @@ fn wall_opening<G: Fn(f64) -> f64>(gap: G, cuts: &[f64]) -> Option<f64> {
 /// may be non-finite): regula falsi with the Illinois modification, which halves the value
 /// kept at an end that survives two steps in a row so that both ends close in (Dowell &
 /// Jarratt 1971, BIT 11, p. 168). It bisects while an end's value is not finite.
-fn illinois_root<G: Fn(f64) -> f64>(
-    g: &G,
-    mut a: f64,
-    mut ga: f64,
-    mut b: f64,
-    mut gb: f64,
-) -> f64 {
+fn illinois_root<G: Fn(f64) -> f64>(g: &G, mut a: f64, mut ga: f64, mut b: f64, mut gb: f64) -> f64 {
     let b_positive = gb > 0.0;
     let (mut kept_a, mut kept_b) = (0u8, 0u8);
     for _ in 0..OPENING_ITERATIONS {
         let secant = b - gb * (b - a) / (gb - ga);
-        let c = if ga.is_finite() && gb.is_finite() && secant > a && secant < b {
-            secant
-        } else {
-            0.5 * (a + b)
-        };
+        let c = if ga.is_finite() && gb.is_finite() && secant > a && secant < b { secant } else { 0.5 * (a + b) };
         let gc = g(c);
         if gc == 0.0 {
             return c;
@@ -1244,36 +1115,21 @@ fn revolution_part<F: Fn(f64) -> (f64, f64)>(
     graded: bool,
 ) -> RigidBody {
     let (wall, density, given) = match *mass {
-        PartMass::Given {
-            mass_kg,
-            cg_from_fore_m,
-        } => (Wall::Surface, None, Some((mass_kg, cg_from_fore_m))),
-        PartMass::Material {
-            density_kg_m3,
-            wall_thickness_m,
-        } => (
-            wall_thickness_m.map_or(Wall::Solid, Wall::Thick),
-            Some(density_kg_m3),
-            None,
-        ),
+        PartMass::Given { mass_kg, cg_from_fore_m } => (Wall::Surface, None, Some((mass_kg, cg_from_fore_m))),
+        PartMass::Material { density_kg_m3, wall_thickness_m } => {
+            (wall_thickness_m.map_or(Wall::Solid, Wall::Thick), Some(density_kg_m3), None)
+        }
     };
     let am = revolution(profile, length, wall, graded);
     let (scale, x_cg) = match (density, given) {
         (Some(rho), _) => (rho, am.x_c),
-        (None, Some((m, cg))) => (
-            if am.mass > 0.0 { m / am.mass } else { 0.0 },
-            cg.unwrap_or(am.x_c),
-        ),
+        (None, Some((m, cg))) => (if am.mass > 0.0 { m / am.mass } else { 0.0 }, cg.unwrap_or(am.x_c)),
         (None, None) => (0.0, am.x_c),
     };
     RigidBody {
         mass_kg: am.mass * scale,
         cg_station_m: station_m + x_cg,
-        inertia_cg: Mat3::diag(
-            am.transverse_c * scale,
-            am.transverse_c * scale,
-            am.axial * scale,
-        ),
+        inertia_cg: Mat3::diag(am.transverse_c * scale, am.transverse_c * scale, am.axial * scale),
     }
 }
 
@@ -1282,23 +1138,12 @@ fn revolution_part<F: Fn(f64) -> (f64, f64)>(
 /// coordinate), plate thickness neglected in the inertia. The inertia is about the point on
 /// the axis at the set's axial centroid, which is its centre of mass for n ≥ 2.
 fn fin_part(station_m: f64, f: &FinSet) -> RigidBody {
-    let (a, b, s, m, r) = (
-        f.root_chord_m,
-        f.tip_chord_m,
-        f.span_m,
-        f.sweep_m,
-        f.body_radius_m,
-    );
+    let (a, b, s, m, r) = (f.root_chord_m, f.tip_chord_m, f.span_m, f.sweep_m, f.body_radius_m);
     let n = f.count as usize;
     // Planform moments of one fin, unit areal density: η across the span from the root, ρ = r + η
     // from the axis, ξ aft of the root's leading edge; the chord runs from ξ_le to ξ_te.
-    let (mut area, mut i_rho, mut i_rho2, mut i_xi, mut i_xi2, mut i_rho_xi) =
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    let nodes = [
-        (-(0.6f64).sqrt(), 5.0 / 9.0),
-        (0.0, 8.0 / 9.0),
-        ((0.6f64).sqrt(), 5.0 / 9.0),
-    ];
+    let (mut area, mut i_rho, mut i_rho2, mut i_xi, mut i_xi2, mut i_rho_xi) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let nodes = [(-(0.6f64).sqrt(), 5.0 / 9.0), (0.0, 8.0 / 9.0), ((0.6f64).sqrt(), 5.0 / 9.0)];
     for (z, w) in nodes {
         let eta = s * (z + 1.0) / 2.0;
         let w = w * s / 2.0;
@@ -1320,14 +1165,9 @@ fn fin_part(station_m: f64, f: &FinSet) -> RigidBody {
             let d = density_kg_m3 * f.thickness_m;
             (d * area * n as f64, xi_c, d)
         }
-        PartMass::Given {
-            mass_kg,
-            cg_from_fore_m,
-        } => (
-            mass_kg,
-            cg_from_fore_m.unwrap_or(xi_c),
-            mass_kg / (area * n as f64),
-        ),
+        PartMass::Given { mass_kg, cg_from_fore_m } => {
+            (mass_kg, cg_from_fore_m.unwrap_or(xi_c), mass_kg / (area * n as f64))
+        }
     };
     // About the centroid axially: ζ = −(ξ − ξ_c) along z_B (aft is −z_B).
     let j_zz = i_xi2 - area * xi_c * xi_c;
@@ -1342,19 +1182,11 @@ fn fin_part(station_m: f64, f: &FinSet) -> RigidBody {
             + (e_r * e_z.transpose() + e_z * e_r.transpose()) * j_rz;
     }
     let inertia = (Matrix3::identity() * second.trace() - second) * density;
-    RigidBody {
-        mass_kg,
-        cg_station_m: station_m + xi_cg,
-        inertia_cg: Mat3::from_raw(inertia),
-    }
+    RigidBody { mass_kg, cg_station_m: station_m + xi_cg, inertia_cg: Mat3::from_raw(inertia) }
 }
 
 fn point_part(station_m: f64, mass_kg: f64) -> RigidBody {
-    RigidBody {
-        mass_kg,
-        cg_station_m: station_m,
-        inertia_cg: Mat3::zeros(),
-    }
+    RigidBody { mass_kg, cg_station_m: station_m, inertia_cg: Mat3::zeros() }
 }
 
 fn part_mass_properties(p: &Placed) -> RigidBody {
@@ -1367,19 +1199,12 @@ fn part_mass_properties(p: &Placed) -> RigidBody {
             &n.mass,
             true,
         ),
-        Component::BodyTube(t) => {
-            revolution_part(s, |_| (t.radius_m, 0.0), t.length_m, &t.mass, false)
-        }
+        Component::BodyTube(t) => revolution_part(s, |_| (t.radius_m, 0.0), t.length_m, &t.mass, false),
         Component::Transition(t) => {
             let slope = (t.aft_radius_m - t.fore_radius_m) / t.length_m;
             revolution_part(
                 s,
-                |x| {
-                    (
-                        t.fore_radius_m + (t.aft_radius_m - t.fore_radius_m) * (x / t.length_m),
-                        slope,
-                    )
-                },
+                |x| (t.fore_radius_m + (t.aft_radius_m - t.fore_radius_m) * (x / t.length_m), slope),
                 t.length_m,
                 &t.mass,
                 false,
@@ -1398,24 +1223,12 @@ fn part_mass_properties(p: &Placed) -> RigidBody {
 /// parallel-axis (Steiner) term m (|d|² 1 − d dᵀ).
 fn assemble(parts: &[RigidBody]) -> RigidBody {
     let mass: f64 = parts.iter().map(|p| p.mass_kg).sum();
-    let cg = if mass > 0.0 {
-        parts
-            .iter()
-            .map(|p| p.mass_kg * p.cg_station_m)
-            .sum::<f64>()
-            / mass
-    } else {
-        0.0
-    };
+    let cg = if mass > 0.0 { parts.iter().map(|p| p.mass_kg * p.cg_station_m).sum::<f64>() / mass } else { 0.0 };
     let inertia = parts.iter().fold(Mat3::zeros(), |acc, p| {
         let d = Vec3::<Body>::new(0.0, 0.0, -(p.cg_station_m - cg));
         acc + p.inertia_cg + Mat3::steiner(p.mass_kg, &d)
     });
-    RigidBody {
-        mass_kg: mass,
-        cg_station_m: cg,
-        inertia_cg: inertia,
-    }
+    RigidBody { mass_kg: mass, cg_station_m: cg, inertia_cg: inertia }
 }
 
 #[cfg(test)]
@@ -1455,37 +1268,19 @@ mod tests {
             shape: NoseShape::VonKarman,
             length_m: L_NOSE,
             base_radius_m: R,
-            mass: PartMass::Material {
-                density_kg_m3: RHO_NOSE,
-                wall_thickness_m: None,
-            },
+            mass: PartMass::Material { density_kg_m3: RHO_NOSE, wall_thickness_m: None },
         };
         let tube = BodyTube {
             length_m: L_TUBE,
             radius_m: R,
-            mass: PartMass::Material {
-                density_kg_m3: RHO_TUBE,
-                wall_thickness_m: Some(T_WALL),
-            },
+            mass: PartMass::Material { density_kg_m3: RHO_TUBE, wall_thickness_m: Some(T_WALL) },
         };
-        let fin_mass = PartMass::Material {
-            density_kg_m3: RHO_FIN,
-            wall_thickness_m: None,
-        };
+        let fin_mass = PartMass::Material { density_kg_m3: RHO_FIN, wall_thickness_m: None };
         Airframe::new(
             vec![
-                Placed {
-                    station_m: 0.0,
-                    component: Component::NoseCone(nose),
-                },
-                Placed {
-                    station_m: L_NOSE,
-                    component: Component::BodyTube(tube),
-                },
-                Placed {
-                    station_m: L_NOSE + L_TUBE - A,
-                    component: Component::FinSet(fins(fin_mass)),
-                },
+                Placed { station_m: 0.0, component: Component::NoseCone(nose) },
+                Placed { station_m: L_NOSE, component: Component::BodyTube(tube) },
+                Placed { station_m: L_NOSE + L_TUBE - A, component: Component::FinSet(fins(fin_mass)) },
             ],
             mass_override,
         )
@@ -1535,10 +1330,7 @@ mod tests {
         let i_xi = (edge_power_integral(A, qte, 2) - edge_power_integral(0.0, qle, 2)) / 2.0;
         let i_xi2 = (edge_power_integral(A, qte, 3) - edge_power_integral(0.0, qle, 3)) / 3.0;
         let xi_c = i_xi / area;
-        let g = ((A + 3.0 * B) * S.powi(3)
-            + 4.0 * (A + 2.0 * B) * R * S * S
-            + 6.0 * (A + B) * S * R * R)
-            / 12.0;
+        let g = ((A + 3.0 * B) * S.powi(3) + 4.0 * (A + 2.0 * B) * R * S * S + 6.0 * (A + B) * S * R * R) / 12.0;
         let m_fins = 4.0 * sigma * area;
         let ia_fins = 4.0 * sigma * g;
         // Two fins lie along x_B (their ρ adds nothing about x_B) and two along y_B.
@@ -1568,39 +1360,14 @@ mod tests {
             rel(got.inertia_cg.m[(2, 2)], ia),
             (got.cg_station_m - cg).abs()
         );
-        assert!(
-            rel(got.mass_kg, mass) < 1e-13,
-            "mass {} vs {mass}",
-            got.mass_kg
-        );
-        assert!(
-            (got.cg_station_m - cg).abs() < 1e-13,
-            "cg {} vs {cg}",
-            got.cg_station_m
-        );
-        assert!(
-            rel(got.inertia_cg.m[(0, 0)], it) < 1e-13,
-            "I_xx {} vs {it}",
-            got.inertia_cg.m[(0, 0)]
-        );
-        assert!(
-            rel(got.inertia_cg.m[(1, 1)], it) < 1e-13,
-            "I_yy {} vs {it}",
-            got.inertia_cg.m[(1, 1)]
-        );
-        assert!(
-            rel(got.inertia_cg.m[(2, 2)], ia) < 1e-13,
-            "I_zz {} vs {ia}",
-            got.inertia_cg.m[(2, 2)]
-        );
+        assert!(rel(got.mass_kg, mass) < 1e-13, "mass {} vs {mass}", got.mass_kg);
+        assert!((got.cg_station_m - cg).abs() < 1e-13, "cg {} vs {cg}", got.cg_station_m);
+        assert!(rel(got.inertia_cg.m[(0, 0)], it) < 1e-13, "I_xx {} vs {it}", got.inertia_cg.m[(0, 0)]);
+        assert!(rel(got.inertia_cg.m[(1, 1)], it) < 1e-13, "I_yy {} vs {it}", got.inertia_cg.m[(1, 1)]);
+        assert!(rel(got.inertia_cg.m[(2, 2)], ia) < 1e-13, "I_zz {} vs {ia}", got.inertia_cg.m[(2, 2)]);
         // Four evenly spaced fins leave no products of inertia (to rounding of cos/sin of 90°).
-        let off = got.inertia_cg.m[(0, 1)].abs()
-            + got.inertia_cg.m[(0, 2)].abs()
-            + got.inertia_cg.m[(1, 2)].abs();
-        assert!(
-            off < 1e-15 * it.max(1.0) + 1e-15,
-            "products of inertia {off}"
-        );
+        let off = got.inertia_cg.m[(0, 1)].abs() + got.inertia_cg.m[(0, 2)].abs() + got.inertia_cg.m[(1, 2)].abs();
+        assert!(off < 1e-15 * it.max(1.0) + 1e-15, "products of inertia {off}");
     }
 
     /// A declared mass replaces the computed one exactly, as RocketPy's Rocket(mass, inertia,
@@ -1612,15 +1379,8 @@ mod tests {
         let rb = a.mass_properties();
         assert_eq!(rb.mass_kg, 14.426);
         assert_eq!(rb.cg_station_m, 1.278);
-        assert_eq!(
-            rb.inertia_cg.m,
-            Matrix3::from_diagonal(&Vector3::new(6.321, 6.321, 0.034))
-        );
-        assert!(
-            (a.computed_mass_properties().mass_kg - test_rocket(None).mass_properties().mass_kg)
-                .abs()
-                == 0.0
-        );
+        assert_eq!(rb.inertia_cg.m, Matrix3::from_diagonal(&Vector3::new(6.321, 6.321, 0.034)));
+        assert!((a.computed_mass_properties().mass_kg - test_rocket(None).mass_properties().mass_kg).abs() == 0.0);
         // Inertia about the nose tip adds m s² to the transverse moments.
         assert!((rb.inertia_o().m[(0, 0)] - (6.321 + 14.426 * 1.278 * 1.278)).abs() < 1e-12);
     }
@@ -1629,30 +1389,17 @@ mod tests {
     /// and I_transverse = m (R²/2 + L²/12) about its middle, or about a given centre unchanged.
     #[test]
     fn analytic_given_mass_uses_the_thin_shell() {
-        let rb = revolution_part(
-            0.5,
-            |_| (R, 0.0),
-            L_TUBE,
-            &PartMass::Given {
-                mass_kg: 2.0,
-                cg_from_fore_m: None,
-            },
-            false,
-        );
+        let rb =
+            revolution_part(0.5, |_| (R, 0.0), L_TUBE, &PartMass::Given { mass_kg: 2.0, cg_from_fore_m: None }, false);
         assert!((rb.mass_kg - 2.0).abs() < 1e-14);
         assert!((rb.cg_station_m - (0.5 + L_TUBE / 2.0)).abs() < 1e-12);
         assert!((rb.inertia_cg.m[(2, 2)] - 2.0 * R * R).abs() < 1e-12);
-        assert!(
-            (rb.inertia_cg.m[(0, 0)] - 2.0 * (R * R / 2.0 + L_TUBE * L_TUBE / 12.0)).abs() < 1e-12
-        );
+        assert!((rb.inertia_cg.m[(0, 0)] - 2.0 * (R * R / 2.0 + L_TUBE * L_TUBE / 12.0)).abs() < 1e-12);
         let moved = revolution_part(
             0.5,
             |_| (R, 0.0),
             L_TUBE,
-            &PartMass::Given {
-                mass_kg: 2.0,
-                cg_from_fore_m: Some(0.1),
-            },
+            &PartMass::Given { mass_kg: 2.0, cg_from_fore_m: Some(0.1) },
             false,
         );
         assert!((moved.cg_station_m - 0.6).abs() < 1e-15);
@@ -1669,57 +1416,32 @@ mod tests {
         let mut worst: f64 = 0.0;
         for shape in every_nose_shape() {
             let (l, r) = (0.61, 0.1015);
-            let v = revolution(
-                |x| nose_radius_and_slope(shape, l, r, x),
-                l,
-                Wall::Solid,
-                true,
-            )
-            .mass;
+            let v = revolution(|x| nose_radius_and_slope(shape, l, r, x), l, Wall::Solid, true).mass;
             let closed = nose_volume_fraction(shape, l, r) * PI * r * r * l;
             worst = worst.max((v / closed - 1.0).abs());
-            assert!(
-                (v / closed - 1.0).abs() < 1e-12,
-                "{shape:?}: {v} vs {closed}"
-            );
-            assert!(
-                (radius_at(shape, l, r, l) - r).abs() < 1e-12
-                    && radius_at(shape, l, r, 0.0).abs() < 1e-12
-            );
+            assert!((v / closed - 1.0).abs() < 1e-12, "{shape:?}: {v} vs {closed}");
+            assert!((radius_at(shape, l, r, l) - r).abs() < 1e-12 && radius_at(shape, l, r, 0.0).abs() < 1e-12);
         }
         eprintln!("worst relative volume error {worst:e}");
         // The classical fractions: cone 2/3, von Kármán 1/2, LV-Haack 7/16, parabola 7/15.
         assert!((nose_cp_from_tip_m(NoseShape::Conical, 1.0, 0.1) - 2.0 / 3.0).abs() < 1e-15);
         assert!((nose_cp_from_tip_m(NoseShape::VonKarman, 1.0, 0.1) - 0.5).abs() < 1e-15);
-        assert!(
-            (nose_cp_from_tip_m(NoseShape::Haack { c: 1.0 / 3.0 }, 1.0, 0.1) - 7.0 / 16.0).abs()
-                < 1e-15
-        );
-        assert!(
-            (nose_cp_from_tip_m(NoseShape::Parabolic { k: 1.0 }, 1.0, 0.1) - 7.0 / 15.0).abs()
-                < 1e-15
-        );
+        assert!((nose_cp_from_tip_m(NoseShape::Haack { c: 1.0 / 3.0 }, 1.0, 0.1) - 7.0 / 16.0).abs() < 1e-15);
+        assert!((nose_cp_from_tip_m(NoseShape::Parabolic { k: 1.0 }, 1.0, 0.1) - 7.0 / 15.0).abs() < 1e-15);
     }
 
     /// At Mach 0 with a flat plate, Diederich's correlation is Barrowman's fin formula
     /// 4n(s/d)²/(1 + √(1 + (2 l_m/(a + b))²)) × K, l_m the mid-chord line's length.
     #[test]
     fn analytic_fin_slope_reduces_to_barrowman() {
-        let f = fins(PartMass::Given {
-            mass_kg: 0.1,
-            cg_from_fore_m: None,
-        });
+        let f = fins(PartMass::Given { mass_kg: 0.1, cg_from_fore_m: None });
         let d = 2.0 * R;
         let a_ref = PI * R * R;
         let l_m = (S * S + (M + B / 2.0 - A / 2.0).powi(2)).sqrt();
-        let barrowman = 4.0 * 4.0 * (S / d).powi(2)
-            / (1.0 + (1.0 + (2.0 * l_m / (A + B)).powi(2)).sqrt())
-            * (1.0 + R / (S + R));
+        let barrowman =
+            4.0 * 4.0 * (S / d).powi(2) / (1.0 + (1.0 + (2.0 * l_m / (A + B)).powi(2)).sqrt()) * (1.0 + R / (S + R));
         let ours = fin_set_cn_alpha(&f, a_ref, 0.0);
-        assert!(
-            (ours / barrowman - 1.0).abs() < 1e-13,
-            "{ours} vs {barrowman}"
-        );
+        assert!((ours / barrowman - 1.0).abs() < 1e-13, "{ours} vs {barrowman}");
         // The sampled table is the closed form at its grid points and, linear between them,
         // within 1e-4 at their midpoints (measured 8.7e-5, between Mach 2 and 2.05; 5e-5 just
         // below Mach 0.8, where √(1 − M²) bends fastest).
@@ -1743,10 +1465,7 @@ mod tests {
     /// cant and the damping negative and even.
     #[test]
     fn analytic_roll_forcing_is_odd_in_cant_and_damping_negative() {
-        let mut f = fins(PartMass::Given {
-            mass_kg: 0.1,
-            cg_from_fore_m: None,
-        });
+        let mut f = fins(PartMass::Given { mass_kg: 0.1, cg_from_fore_m: None });
         f.cant_rad = 0.02;
         let mut g = f;
         g.cant_rad = -0.02;
@@ -1758,16 +1477,10 @@ mod tests {
                         component: Component::BodyTube(BodyTube {
                             length_m: 1.0,
                             radius_m: R,
-                            mass: PartMass::Given {
-                                mass_kg: 1.0,
-                                cg_from_fore_m: None,
-                            },
+                            mass: PartMass::Given { mass_kg: 1.0, cg_from_fore_m: None },
                         }),
                     },
-                    Placed {
-                        station_m: 0.8,
-                        component: Component::FinSet(f),
-                    },
+                    Placed { station_m: 0.8, component: Component::FinSet(f) },
                 ],
                 None,
             )
@@ -1783,51 +1496,24 @@ mod tests {
     /// Bad fields are refused with their path.
     #[test]
     fn regress_errors_name_the_field() {
-        let mut f = fins(PartMass::Given {
-            mass_kg: 0.1,
-            cg_from_fore_m: None,
-        });
+        let mut f = fins(PartMass::Given { mass_kg: 0.1, cg_from_fore_m: None });
         f.span_m = 0.0;
-        let tube = BodyTube {
-            length_m: 1.0,
-            radius_m: R,
-            mass: PartMass::Given {
-                mass_kg: 1.0,
-                cg_from_fore_m: None,
-            },
-        };
+        let tube =
+            BodyTube { length_m: 1.0, radius_m: R, mass: PartMass::Given { mass_kg: 1.0, cg_from_fore_m: None } };
         let err = Airframe::new(
             vec![
-                Placed {
-                    station_m: 0.0,
-                    component: Component::BodyTube(tube),
-                },
-                Placed {
-                    station_m: 0.1,
-                    component: Component::PointMass(PointMass { mass_kg: 1.0 }),
-                },
-                Placed {
-                    station_m: 0.8,
-                    component: Component::FinSet(f),
-                },
+                Placed { station_m: 0.0, component: Component::BodyTube(tube) },
+                Placed { station_m: 0.1, component: Component::PointMass(PointMass { mass_kg: 1.0 }) },
+                Placed { station_m: 0.8, component: Component::FinSet(f) },
             ],
             None,
         )
         .unwrap_err();
         assert_eq!(err.to_string(), "components[2].span_m: must be > 0");
         let bad = MassOverride::principal(1.0, 0.5, [1.0, 1.0], 3.0);
-        let err = Airframe::new(
-            vec![Placed {
-                station_m: 0.0,
-                component: Component::BodyTube(tube),
-            }],
-            Some(bad),
-        )
-        .unwrap_err();
-        assert!(
-            err.to_string().starts_with("mass_override.inertia_cg:"),
-            "{err}"
-        );
+        let err = Airframe::new(vec![Placed { station_m: 0.0, component: Component::BodyTube(tube) }], Some(bad))
+            .unwrap_err();
+        assert!(err.to_string().starts_with("mass_override.inertia_cg:"), "{err}");
     }
 
     /// The ten-point table is the Gauss–Legendre rule: its weights sum to 2 and it integrates
@@ -1836,15 +1522,8 @@ mod tests {
     #[test]
     fn analytic_gauss_legendre_table_is_exact_to_degree_19() {
         for k in 0..=19 {
-            let sum: f64 = GAUSS_LEGENDRE_10
-                .iter()
-                .map(|&(x, w)| w * (x.powi(k) + (-x).powi(k)))
-                .sum();
-            let exact = if k % 2 == 0 {
-                2.0 / f64::from(k + 1)
-            } else {
-                0.0
-            };
+            let sum: f64 = GAUSS_LEGENDRE_10.iter().map(|&(x, w)| w * (x.powi(k) + (-x).powi(k))).sum();
+            let exact = if k % 2 == 0 { 2.0 / f64::from(k + 1) } else { 0.0 };
             assert!((sum - exact).abs() < 4e-16, "degree {k}: {sum} vs {exact}");
         }
     }
@@ -1864,17 +1543,13 @@ mod tests {
             for i in 1..20 {
                 let x = l * f64::from(i) / 20.0;
                 let (radius, slope) = nose_radius_and_slope(shape, l, r, x);
-                let fd =
-                    (radius_at(shape, l, r, x + h) - radius_at(shape, l, r, x - h)) / (2.0 * h);
+                let fd = (radius_at(shape, l, r, x + h) - radius_at(shape, l, r, x - h)) / (2.0 * h);
                 assert!(
                     (radius - radius_at(shape, l, r, x)).abs() < 1e-14 * r,
                     "{shape:?} at {x}: radius {radius} vs {}",
                     radius_at(shape, l, r, x)
                 );
-                assert!(
-                    (slope - fd).abs() < 1e-8 * slope.abs().max(r / l),
-                    "{shape:?} at {x}: slope {slope} vs {fd}"
-                );
+                assert!((slope - fd).abs() < 1e-8 * slope.abs().max(r / l), "{shape:?} at {x}: slope {slope} vs {fd}");
             }
         }
     }
@@ -1899,10 +1574,7 @@ mod tests {
         for i in 0..panels {
             let mid = (i as f64 + 0.5) * h;
             for u in [mid - gl * h, mid + gl * h] {
-                let (x, jac) = (
-                    length * u * u * (3.0 - 2.0 * u),
-                    6.0 * length * u * (1.0 - u),
-                );
+                let (x, jac) = (length * u * u * (3.0 - 2.0 * u), 6.0 * length * u * (1.0 - u));
                 let (ro, slope) = profile(x);
                 sums.add(h / 2.0 * jac, x, slice(wall, ro, slope));
             }
@@ -1949,10 +1621,7 @@ mod tests {
                     for (a, b) in pairs {
                         let e = (a / b - 1.0).abs();
                         worst = worst.max(e);
-                        assert!(
-                            e < 1e-12,
-                            "{shape:?} {wall:?} L {l} R {r}: {a} vs {b} ({e:e})"
-                        );
+                        assert!(e < 1e-12, "{shape:?} {wall:?} L {l} R {r}: {a} vs {b} ({e:e})");
                     }
                 }
             }
@@ -1978,21 +1647,10 @@ mod tests {
         let d = l - xs;
         let m = PI * s * s * (l.powi(3) - d.powi(3)) / 3.0;
         let m1 = PI * s * s * (l.powi(4) / 4.0 - d.powi(4) / 4.0 - xs * d.powi(3) / 3.0);
-        let m2 = PI
-            * s
-            * s
-            * (l.powi(5) / 5.0
-                - d.powi(5) / 5.0
-                - xs * d.powi(4) / 2.0
-                - xs * xs * d.powi(3) / 3.0);
+        let m2 = PI * s * s * (l.powi(5) / 5.0 - d.powi(5) / 5.0 - xs * d.powi(4) / 2.0 - xs * xs * d.powi(3) / 3.0);
         let j4 = s.powi(4) * (l.powi(5) - d.powi(5)) / 5.0;
         let x_c = m1 / m;
-        let cone = revolution(
-            |x| nose_radius_and_slope(NoseShape::Conical, l, r, x),
-            l,
-            Wall::Thick(t),
-            true,
-        );
+        let cone = revolution(|x| nose_radius_and_slope(NoseShape::Conical, l, r, x), l, Wall::Thick(t), true);
         let rel = |a: f64, b: f64| (a / b - 1.0).abs();
         let errors = [
             rel(cone.mass, m),
@@ -2003,12 +1661,7 @@ mod tests {
         eprintln!("thick cone: {errors:?}");
         assert!(errors.iter().all(|&e| e < 1e-13), "thick cone {errors:?}");
 
-        let shell = revolution(
-            |x| nose_radius_and_slope(NoseShape::Elliptical, r, r, x),
-            r,
-            Wall::Surface,
-            true,
-        );
+        let shell = revolution(|x| nose_radius_and_slope(NoseShape::Elliptical, r, r, x), r, Wall::Surface, true);
         let area = 2.0 * PI * r * r;
         let errors = [
             rel(shell.mass, area),

@@ -283,7 +283,9 @@ impl Simulation {
             Method::Rk4 { step_s } if !(step_s > 0.0 && step_s.is_finite()) => {
                 return bad("settings.method.step_s", "must be positive and finite")
             }
-            Method::DormandPrince54 { rtol, atol } if !(rtol > 0.0 && atol > 0.0 && rtol.is_finite() && atol.is_finite()) => {
+            Method::DormandPrince54 { rtol, atol }
+                if !(rtol > 0.0 && atol > 0.0 && rtol.is_finite() && atol.is_finite()) =>
+            {
                 return bad("settings.method", "tolerances must be positive and finite")
             }
             _ => {}
@@ -302,8 +304,13 @@ impl Simulation {
                 Trigger::Time(t) if !(t.is_finite() && *t >= 0.0) => {
                     return bad(&format!("parachutes[{i}].trigger"), "time must be finite and not negative")
                 }
-                Trigger::AfterParachute { index, delay_s } if *index >= self.parachutes.len() || *index == i || !(*delay_s >= 0.0) => {
-                    return bad(&format!("parachutes[{i}].trigger"), "must name another parachute, with a delay not negative")
+                Trigger::AfterParachute { index, delay_s }
+                    if *index >= self.parachutes.len() || *index == i || !(*delay_s >= 0.0) =>
+                {
+                    return bad(
+                        &format!("parachutes[{i}].trigger"),
+                        "must name another parachute, with a delay not negative",
+                    )
                 }
                 Trigger::UserEvent(n) if !self.user_events.iter().any(|u| &u.name == n) => {
                     return bad(&format!("parachutes[{i}].trigger"), "names no user event")
@@ -311,7 +318,10 @@ impl Simulation {
                 Trigger::AfterEvent { event, delay_s } => {
                     const NAMES: [&str; 6] = ["liftoff", "rail_exit", "burnout", "apogee", "parachute_open", "user"];
                     if !NAMES.contains(&event.as_str()) {
-                        return bad(&format!("parachutes[{i}].trigger.event"), "must be one of liftoff, rail_exit, burnout, apogee, parachute_open, user");
+                        return bad(
+                            &format!("parachutes[{i}].trigger.event"),
+                            "must be one of liftoff, rail_exit, burnout, apogee, parachute_open, user",
+                        );
                     }
                     if !(delay_s.is_finite() && *delay_s >= 0.0) {
                         return bad(&format!("parachutes[{i}].trigger.delay_s"), "must be finite and not negative");
@@ -461,7 +471,12 @@ fn attitude_matrix(y: &State) -> crate::frames::RotMatrix<Body, Launch> {
 #[inline]
 fn quat_of(y: &State) -> Attitude {
     let k = 1.0 / (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
-    Attitude::from_unit(nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(y[6] * k, y[7] * k, y[8] * k, y[9] * k)))
+    Attitude::from_unit(nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+        y[6] * k,
+        y[7] * k,
+        y[8] * k,
+        y[9] * k,
+    )))
 }
 
 impl<'a> Ctx<'a> {
@@ -478,7 +493,13 @@ impl<'a> Ctx<'a> {
     /// zero otherwise. The inner stages of a step need no sample: without it the compiler drops
     /// what only the sample uses.
     #[inline]
-    fn eval_into<const SAMPLE: bool>(&self, t: f64, y: &State, dy_out: &mut State, s_out: &mut Sample) -> Result<f64, SimError> {
+    fn eval_into<const SAMPLE: bool>(
+        &self,
+        t: f64,
+        y: &State,
+        dy_out: &mut State,
+        s_out: &mut Sample,
+    ) -> Result<f64, SimError> {
         let sim = self.sim;
         let veh = &sim.vehicle;
         let earth = &sim.env.earth;
@@ -490,7 +511,11 @@ impl<'a> Ctx<'a> {
             let m = self.fixed_mass.map_or(f64::NAN, |p| p.m_kg);
             let local = earth.local(&(r_o + offset));
             let h_asl = local.h_m - earth.geoid_undulation_m();
-            let (air, _) = sim.env.atmosphere.air_and_inverse_sound_speed(h_asl).map_err(|source| SimError::Atmosphere { t_s: t, source })?;
+            let (air, _) = sim
+                .env
+                .atmosphere
+                .air_and_inverse_sound_speed(h_asl)
+                .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
             let wind = sim.env.wind.at(h_asl);
             let w_l = local.gravity * m - earth.rotation().cross(&v_o) * (2.0 * m);
             let v_rel = v_o - wind;
@@ -512,7 +537,13 @@ impl<'a> Ctx<'a> {
         // Each burning motor's (ṁ_k, m̈_k), from the mass properties' own differences.
         let mut rates = [(0.0, 0.0); 4];
         let ms = match &self.fixed_mass {
-            Some(p) => crate::vehicle::MassState { p: *p, mdot: 0.0, r_dot: Vec3::zeros(), r_ddot: Vec3::zeros(), i_o_dot: Mat3::zeros() },
+            Some(p) => crate::vehicle::MassState {
+                p: *p,
+                mdot: 0.0,
+                r_dot: Vec3::zeros(),
+                r_ddot: Vec3::zeros(),
+                i_o_dot: Mat3::zeros(),
+            },
             None => veh.mass_state_on(&self.dry, t, self.interval, &self.burning, self.any_burning, &mut rates),
         };
         let m = ms.p.m_kg;
@@ -521,7 +552,11 @@ impl<'a> Ctx<'a> {
         let local = earth.local(&p_cm);
         let h = local.h_m;
         let h_asl = h - earth.geoid_undulation_m();
-        let (air, inv_sound) = sim.env.atmosphere.air_and_inverse_sound_speed(h_asl).map_err(|source| SimError::Atmosphere { t_s: t, source })?;
+        let (air, inv_sound) = sim
+            .env
+            .atmosphere
+            .air_and_inverse_sound_speed(h_asl)
+            .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
         let wind = sim.env.wind.at(h_asl);
         // Off free flight ω = 0 and the centre of mass moves with the nose tip.
         let v_cm = if free { v_o + rm.apply(&w.cross(&r)) } else { v_o };
@@ -588,7 +623,8 @@ impl<'a> Ctx<'a> {
             // Roll forcing and damping (spec: Roll): ½ρ V A d C_l0 u_z + ρ V A d² C_lp p / 4.
             if let Some(roll) = &aero.roll {
                 let d = aero.reference_length_m;
-                let mz = 0.5 * rho * speed * area * d * roll.c_l0 * v_air_b.z() + 0.25 * rho * speed * area * d * d * roll.c_lp * w.z();
+                let mz = 0.5 * rho * speed * area * d * roll.c_l0 * v_air_b.z()
+                    + 0.25 * rho * speed * area * d * d * roll.c_lp * w.z();
                 moment_b += Vec3::new(0.0, 0.0, mz);
             }
 
@@ -631,7 +667,11 @@ impl<'a> Ctx<'a> {
                     let (t20, t21) = if burning {
                         (
                             -w.cross(&w.cross(&mr)) + w.cross(&t03) + t04 + w_b + aero_b,
-                            -w.cross(&i_o.apply(&w)) + (sum_mdot_s - ms.i_o_dot).apply(&w) + r.cross(&w_b) + moment_b + m_t,
+                            -w.cross(&i_o.apply(&w))
+                                + (sum_mdot_s - ms.i_o_dot).apply(&w)
+                                + r.cross(&w_b)
+                                + moment_b
+                                + m_t,
                         )
                     } else {
                         // T03, T04, the mass-flow terms and the thrust moment are zero.
@@ -642,7 +682,10 @@ impl<'a> Ctx<'a> {
                         Some(inv) => inv * rhs.v,
                         None => {
                             let i_c = i_o - Mat3::steiner(m, &r);
-                            i_c.m.try_inverse().map(|inv| inv * rhs.v).ok_or(SimError::NonFinite { t_s: t, stage: "inertia" })?
+                            i_c.m
+                                .try_inverse()
+                                .map(|inv| inv * rhs.v)
+                                .ok_or(SimError::NonFinite { t_s: t, stage: "inertia" })?
                         }
                     };
                     omega_dot = Vec3::from_raw(wd);
@@ -800,7 +843,6 @@ impl Probe {
     }
 }
 
-
 struct Runner<'a> {
     ctx: Ctx<'a>,
     stops: Vec<f64>,
@@ -887,7 +929,8 @@ impl<'a> Runner<'a> {
             self.ctx.burning[k] = mm.ignition_s <= ta && tb <= mm.burnout_s();
         }
         self.ctx.any_burning = self.ctx.burning.iter().any(|b| *b);
-        self.ctx.fixed_mass = if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
+        self.ctx.fixed_mass =
+            if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
         self.ctx.fixed_ic_inv = self.ctx.fixed_mass.and_then(|p| (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m.try_inverse());
         self.ctx.forget_last();
         self.ctx.descent_offset = None;
@@ -1015,10 +1058,16 @@ impl<'a> Runner<'a> {
         let chutes = &self.ctx.sim.parachutes;
         match p {
             Probe::Liftoff | Probe::RailExit | Probe::Stall | Probe::Ground | Probe::ChuteHeight(_) => true,
-            Probe::Apogee => chutes.iter().any(|c| c.trigger == Trigger::Apogee || matches!(&c.trigger, Trigger::AfterEvent { event, .. } if event == "apogee")),
+            Probe::Apogee => chutes.iter().any(|c| {
+                c.trigger == Trigger::Apogee
+                    || matches!(&c.trigger, Trigger::AfterEvent { event, .. } if event == "apogee")
+            }),
             Probe::User(i) => {
                 let name = &self.ctx.sim.user_events[*i].name;
-                chutes.iter().any(|c| matches!(&c.trigger, Trigger::UserEvent(n) if n == name) || matches!(&c.trigger, Trigger::AfterEvent { event, .. } if event == "user"))
+                chutes.iter().any(|c| {
+                    matches!(&c.trigger, Trigger::UserEvent(n) if n == name)
+                        || matches!(&c.trigger, Trigger::AfterEvent { event, .. } if event == "user")
+                })
             }
         }
     }
@@ -1043,7 +1092,10 @@ impl<'a> Runner<'a> {
                 }
                 v.push(Probe::Ground);
                 for (i, p) in sim.parachutes.iter().enumerate() {
-                    if matches!(p.trigger, Trigger::HeightOnDescent(_)) && self.chutes[i] == ChuteState::Armed && self.apogee_done {
+                    if matches!(p.trigger, Trigger::HeightOnDescent(_))
+                        && self.chutes[i] == ChuteState::Armed
+                        && self.apogee_done
+                    {
                         v.push(Probe::ChuteHeight(i));
                     }
                 }
@@ -1140,7 +1192,24 @@ impl<'a> Runner<'a> {
                 let q = fs.attitude.wxyz();
                 self.ctx.phase = Phase::Free;
                 self.lifted_off = true;
-                (fs.t_s, [fs.r_o.x(), fs.r_o.y(), fs.r_o.z(), fs.v_o.x(), fs.v_o.y(), fs.v_o.z(), q[0], q[1], q[2], q[3], fs.omega.x(), fs.omega.y(), fs.omega.z()])
+                (
+                    fs.t_s,
+                    [
+                        fs.r_o.x(),
+                        fs.r_o.y(),
+                        fs.r_o.z(),
+                        fs.v_o.x(),
+                        fs.v_o.y(),
+                        fs.v_o.z(),
+                        q[0],
+                        q[1],
+                        q[2],
+                        q[3],
+                        fs.omega.x(),
+                        fs.omega.y(),
+                        fs.omega.z(),
+                    ],
+                )
             }
             None => (0.0, sim.pad_state()),
         };
@@ -1213,7 +1282,11 @@ impl<'a> Runner<'a> {
             let mut found: Vec<(f64, Probe)> = Vec::new();
             // The centre of mass's height and rate at both ends, once for all the probes that
             // watch them.
-            let lit = if probes.iter().any(Probe::is_light) { Some((self.light(step.t0, &step.y0), self.light(step.t1, &step.y1))) } else { None };
+            let lit = if probes.iter().any(Probe::is_light) {
+                Some((self.light(step.t0, &step.y0), self.light(step.t1, &step.y1)))
+            } else {
+                None
+            };
             for p in probes.drain(..) {
                 let (g0, g1) = match lit {
                     Some((l0, l1)) if p.is_light() => (self.light_probe(&p, l0), self.light_probe(&p, l1)),
@@ -1364,7 +1437,22 @@ mod tests {
         let burning: Vec<bool> =
             sim.vehicle.motors.iter().map(|m| m.ignition_s <= interval.0 && interval.1 <= m.burnout_s()).collect();
         let any_burning = burning.iter().any(|b| *b);
-        Ctx { sim, phase, interval, burning, any_burning, chutes: Chutes::default(), axis: sim.rail_axis(), r_o0: Vec3::zeros(), fixed_mass: None, fixed_ic_inv: None, dry: sim.vehicle.dry_moments(), descent_offset: None, nozzle_gyration: nozzle_gyration(&sim.vehicle), last: None }
+        Ctx {
+            sim,
+            phase,
+            interval,
+            burning,
+            any_burning,
+            chutes: Chutes::default(),
+            axis: sim.rail_axis(),
+            r_o0: Vec3::zeros(),
+            fixed_mass: None,
+            fixed_ic_inv: None,
+            dry: sim.vehicle.dry_moments(),
+            descent_offset: None,
+            nozzle_gyration: nozzle_gyration(&sim.vehicle),
+            last: None,
+        }
     }
 
     fn vacuum_sim(g: f64) -> Simulation {
@@ -1416,7 +1504,9 @@ mod tests {
         let sim = vacuum_sim(9.81);
         let veh = &sim.vehicle;
         let c = veh.motors[0].motor.exhaust_velocity_m_s();
-        for (t, interval) in [(1.0, (0.5, 2.5)), (0.5 - 5e-5, (0.05, 0.5)), (0.5, (0.05, 0.5)), (0.05 + 1e-6, (0.05, 0.5))] {
+        for (t, interval) in
+            [(1.0, (0.5, 2.5)), (0.5 - 5e-5, (0.05, 0.5)), (0.5, (0.05, 0.5)), (0.05 + 1e-6, (0.05, 0.5))]
+        {
             let ms = veh.mass_state(t, interval, &[true], true);
             let expected = -veh.motors[0].motor.curve.thrust_n(t) / c;
             assert!(((ms.mdot - expected) / expected).abs() < 1e-6, "t = {t}: ṁ {} vs −F/c {expected}", ms.mdot);
@@ -1432,13 +1522,17 @@ mod tests {
     fn regress_descent_short_path_is_the_general_one() {
         let site = crate::earth::Geodetic { lat_rad: 0.57, lon_rad: -1.86, h_m: 1400.0 };
         let earth = Earth::new(site, 0.0, crate::earth::EarthModel::Wgs84 { rotating: true }).unwrap();
-        let env = Environment { earth, atmosphere: Atmosphere::Isa1976, wind: Wind::Constant(Vec3::new(3.0, -1.5, 0.0)) };
+        let env =
+            Environment { earth, atmosphere: Atmosphere::Isa1976, wind: Wind::Constant(Vec3::new(3.0, -1.5, 0.0)) };
         let sim = Simulation::new(vehicle(no_aero(), true), env, fixtures::rail());
         let mut c = ctx(&sim, Phase::Descent, (10.0, 20.0));
         c.chutes.cd_s_m2 = 1.3;
         c.fixed_mass = Some(sim.vehicle.mass_props(15.0, &[false]));
         let q = Attitude::from_rail(1.2, 0.4).wxyz();
-        for (i, (pos, vel)) in [([10.0, -20.0, 800.0], [3.0, 1.0, -12.0]), ([-400.0, 900.0, 50.0], [0.5, -2.0, -5.5])].into_iter().enumerate() {
+        for (i, (pos, vel)) in [([10.0, -20.0, 800.0], [3.0, 1.0, -12.0]), ([-400.0, 900.0, 50.0], [0.5, -2.0, -5.5])]
+            .into_iter()
+            .enumerate()
+        {
             let y = [pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], q[0], q[1], q[2], q[3], 0.0, 0.0, 0.0];
             let (mut general, mut short) = ([0.0; N], [0.0; N]);
             c.descent_offset = None;
@@ -1457,11 +1551,21 @@ mod tests {
         let sim = vacuum_sim(9.81);
         let veh = &sim.vehicle;
         let dry = veh.dry_moments();
-        for (t, interval, burning) in [(1.0, (0.5, 2.5), true), (0.5 - 5e-5, (0.05, 0.5), true), (0.05 + 1e-6, (0.05, 0.5), true), (0.3, (0.3, 0.3 + 1e-5), true), (1.0, (0.5, 2.5), false)] {
+        for (t, interval, burning) in [
+            (1.0, (0.5, 2.5), true),
+            (0.5 - 5e-5, (0.05, 0.5), true),
+            (0.05 + 1e-6, (0.05, 0.5), true),
+            (0.3, (0.3, 0.3 + 1e-5), true),
+            (1.0, (0.5, 2.5), false),
+        ] {
             let mut rates = [(f64::NAN, f64::NAN); 4];
             veh.mass_state_on(&dry, t, interval, &[burning], burning, &mut rates);
             let (a, b) = if burning { veh.motor_rates(0, t, interval, true) } else { (0.0, 0.0) };
-            assert_eq!((rates[0].0.to_bits(), rates[0].1.to_bits()), (a.to_bits(), b.to_bits()), "t = {t}, interval {interval:?}");
+            assert_eq!(
+                (rates[0].0.to_bits(), rates[0].1.to_bits()),
+                (a.to_bits(), b.to_bits()),
+                "t = {t}, interval {interval:?}"
+            );
         }
     }
 

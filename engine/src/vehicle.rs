@@ -266,7 +266,15 @@ impl Vehicle {
     /// `mass_state` on the dry parts' moments computed once. `rates[k]`, for the motors it
     /// reaches, receives motor k's (ṁ_k, m̈_k) from the same differences: what `motor_rates`
     /// gives, bit for bit, without evaluating the propellant again.
-    pub(crate) fn mass_state_on(&self, dry: &DryMoments, t_s: f64, interval: (f64, f64), burning: &[bool], any_burning: bool, rates: &mut [(f64, f64)]) -> MassState {
+    pub(crate) fn mass_state_on(
+        &self,
+        dry: &DryMoments,
+        t_s: f64,
+        interval: (f64, f64),
+        burning: &[bool],
+        any_burning: bool,
+        rates: &mut [(f64, f64)],
+    ) -> MassState {
         const KEPT: usize = 4;
         let n_kept = self.motors.len().min(KEPT).min(rates.len());
         let (mut at_t, mut lo_kg, mut mid_kg, mut hi_kg) = ([0.0; KEPT], [0.0; KEPT], [0.0; KEPT], [0.0; KEPT]);
@@ -286,7 +294,11 @@ impl Vehicle {
         // so their differences are exactly zero).
         let (lo, mid, hi) = if tc == t_s {
             mid_kg = at_t;
-            (self.sums_keeping(dry, tc - h, burning, &mut lo_kg[..n_kept]), at, self.sums_keeping(dry, tc + h, burning, &mut hi_kg[..n_kept]))
+            (
+                self.sums_keeping(dry, tc - h, burning, &mut lo_kg[..n_kept]),
+                at,
+                self.sums_keeping(dry, tc + h, burning, &mut hi_kg[..n_kept]),
+            )
         } else {
             (
                 self.sums_keeping(dry, tc - h, burning, &mut lo_kg[..n_kept]),
@@ -315,7 +327,11 @@ impl Vehicle {
         let mddot = (hi.m - 2.0 * mid.m + lo.m) * invh2;
         let r_dot_c = (r_hi - r_lo) * inv2h;
         let r_ddot = (r_hi - r_mid * 2.0 + r_lo) * invh2;
-        let i_o_dot = Mat3::diag((hi.diag[0] - lo.diag[0]) * inv2h, (hi.diag[1] - lo.diag[1]) * inv2h, (hi.diag[2] - lo.diag[2]) * inv2h);
+        let i_o_dot = Mat3::diag(
+            (hi.diag[0] - lo.diag[0]) * inv2h,
+            (hi.diag[1] - lo.diag[1]) * inv2h,
+            (hi.diag[2] - lo.diag[2]) * inv2h,
+        );
         MassState { p, mdot: mdot_c + mddot * dt, r_dot: r_dot_c + r_ddot * dt, r_ddot, i_o_dot }
     }
 

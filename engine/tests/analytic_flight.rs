@@ -247,7 +247,13 @@ fn analytic_powered_climb_matches_the_axial_equation() {
     let v0 = 20.0;
     let t0 = 0.5;
     let att = Attitude::from_rail(core::f64::consts::FRAC_PI_2, 0.0);
-    let start = FreeStart { t_s: t0, r_o: Vec3::new(0.0, 0.0, 100.0), v_o: Vec3::new(0.0, 0.0, v0), attitude: att, omega: Vec3::zeros() };
+    let start = FreeStart {
+        t_s: t0,
+        r_o: Vec3::new(0.0, 0.0, 100.0),
+        v_o: Vec3::new(0.0, 0.0, v0),
+        attitude: att,
+        omega: Vec3::zeros(),
+    };
     let env = flat_env(G, uniform_air(101_325.0, 288.15), Wind::CALM);
     let mut sim = Simulation::new(vehicle(no_aero(), true), env, fixtures::rail());
     sim.free_start = Some(start);

@@ -100,10 +100,7 @@ where
     steps
 }
 
-const DP_FIXED: Method = Method::DormandPrince54 {
-    rtol: 1.0,
-    atol: 1.0,
-};
+const DP_FIXED: Method = Method::DormandPrince54 { rtol: 1.0, atol: 1.0 };
 
 /// Halving the step of a fifth-order method shrinks its global error about 2^5 = 32 times.
 /// Fixed steps of DP54 (step_fixed, no error control) on the logistic equation to t = 4, at
@@ -113,17 +110,11 @@ const DP_FIXED: Method = Method::DormandPrince54 {
 /// at h = 0.4 the ratio is still 28); [28, 36] allows ±12%.
 #[test]
 fn analytic_dp54_converges_at_fifth_order() {
-    let e: Vec<f64> = [20, 40, 80]
-        .iter()
-        .map(|&n| logistic_global_error(DP_FIXED, n))
-        .collect();
+    let e: Vec<f64> = [20, 40, 80].iter().map(|&n| logistic_global_error(DP_FIXED, n)).collect();
     for w in e.windows(2) {
         let ratio = w[0] / w[1];
         println!("dp54 fixed: {:.3e} -> {:.3e}, ratio {ratio:.2}", w[0], w[1]);
-        assert!(
-            (28.0..36.0).contains(&ratio),
-            "observed {ratio:.2}, expected about 32"
-        );
+        assert!((28.0..36.0).contains(&ratio), "observed {ratio:.2}, expected about 32");
     }
 }
 
@@ -133,17 +124,11 @@ fn analytic_dp54_converges_at_fifth_order() {
 #[test]
 fn analytic_rk4_converges_at_fourth_order() {
     let m = Method::Rk4 { step_s: 0.1 };
-    let e: Vec<f64> = [40, 80, 160]
-        .iter()
-        .map(|&n| logistic_global_error(m, n))
-        .collect();
+    let e: Vec<f64> = [40, 80, 160].iter().map(|&n| logistic_global_error(m, n)).collect();
     for w in e.windows(2) {
         let ratio = w[0] / w[1];
         println!("rk4: {:.3e} -> {:.3e}, ratio {ratio:.2}", w[0], w[1]);
-        assert!(
-            (14.5..17.5).contains(&ratio),
-            "observed {ratio:.2}, expected about 16"
-        );
+        assert!((14.5..17.5).contains(&ratio), "observed {ratio:.2}, expected about 16");
     }
 }
 
@@ -175,19 +160,12 @@ fn analytic_dp54_adaptive_meets_tolerance() {
     let t_end = 20.0 * std::f64::consts::PI;
     let err_at = |tol: f64| {
         let mut sys = Oscillator { calls: 0 };
-        let mut st = Stepper::<2>::new(Method::DormandPrince54 {
-            rtol: tol,
-            atol: tol,
-        });
+        let mut st = Stepper::<2>::new(Method::DormandPrince54 { rtol: tol, atol: tol });
         let steps = run(&mut st, &mut sys, 0.0, [1.0, 0.0], t_end);
         let last = steps.last().unwrap();
         let ex = Oscillator::exact_from(0.0, &[1.0, 0.0], t_end);
         let e = (last.y1[0] - ex[0]).hypot(last.y1[1] - ex[1]);
-        println!(
-            "tol {tol:e}: {} steps, {} calls, global error {e:.3e}",
-            steps.len(),
-            sys.calls
-        );
+        println!("tol {tol:e}: {} steps, {} calls, global error {e:.3e}", steps.len(), sys.calls);
         e
     };
     let e8 = err_at(1e-8);
@@ -222,10 +200,7 @@ fn analytic_dense_output_is_fourth_order() {
     let (a, b) = (dense_err(0.1), dense_err(0.05));
     let ratio = a / b;
     println!("dense local error {a:.3e} -> {b:.3e}, ratio {ratio:.2}");
-    assert!(
-        (28.0..36.0).contains(&ratio),
-        "observed {ratio:.2}, expected about 32"
-    );
+    assert!((28.0..36.0).contains(&ratio), "observed {ratio:.2}, expected about 32");
 }
 
 /// Between steps of an adaptive run, the dense output is about as accurate as the steps: its
@@ -239,10 +214,7 @@ fn analytic_dense_output_is_fourth_order() {
 fn analytic_dense_output_within_step_error_in_adaptive_run() {
     let tol = 1e-8;
     let mut sys = Oscillator { calls: 0 };
-    let mut st = Stepper::<2>::new(Method::DormandPrince54 {
-        rtol: tol,
-        atol: tol,
-    });
+    let mut st = Stepper::<2>::new(Method::DormandPrince54 { rtol: tol, atol: tol });
     let steps = run(&mut st, &mut sys, 0.0, [1.0, 0.0], 20.0);
     let mut worst_dense: f64 = 0.0;
     let mut worst_end: f64 = 0.0;
@@ -258,10 +230,7 @@ fn analytic_dense_output_within_step_error_in_adaptive_run() {
     }
     println!("worst local error: dense {worst_dense:.3e}, at step ends {worst_end:.3e}");
     // The scale of each component is atol + rtol·|y| ≤ 2·tol for |y| ≤ 1.
-    assert!(
-        worst_dense < 5.0 * tol,
-        "dense local error {worst_dense:.3e}"
-    );
+    assert!(worst_dense < 5.0 * tol, "dense local error {worst_dense:.3e}");
 }
 
 /// The cubic Hermite interpolant of an RK4 step of y′ = −y at its midpoint. Hermite
@@ -289,13 +258,7 @@ fn analytic_rk4_hermite_dense_output_matches() {
 #[test]
 fn analytic_steps_land_exactly_on_t_max() {
     let stops = [0.1 + 0.2, 1.0 / 3.0, 0.7, 1.0 + 1e-12, 2.0_f64.sqrt()];
-    for m in [
-        Method::Rk4 { step_s: 0.013 },
-        Method::DormandPrince54 {
-            rtol: 1e-9,
-            atol: 1e-9,
-        },
-    ] {
+    for m in [Method::Rk4 { step_s: 0.013 }, Method::DormandPrince54 { rtol: 1e-9, atol: 1e-9 }] {
         let mut st = Stepper::<1>::new(m);
         let (mut t, mut y, mut f) = (0.0, [1.0], [-1.0]);
         for &stop in &stops {
@@ -313,9 +276,7 @@ fn analytic_steps_land_exactly_on_t_max() {
     }
     // A stop within 1e-12 of the previous one (a sliver) is reached in one step.
     let mut st = Stepper::<1>::new(Method::Rk4 { step_s: 0.1 });
-    let s = st
-        .step(&mut Decay, 1.0, &[1.0], &[-1.0], 1.0 + 1e-12)
-        .unwrap();
+    let s = st.step(&mut Decay, 1.0, &[1.0], &[-1.0], 1.0 + 1e-12).unwrap();
     assert_eq!(s.t1, 1.0 + 1e-12);
 }
 
@@ -325,10 +286,7 @@ fn analytic_steps_land_exactly_on_t_max() {
 /// half the step before it (the controller alone would allow at most 10 × 1e-7).
 #[test]
 fn analytic_landing_keeps_unclipped_proposal() {
-    let mut st = Stepper::<1>::new(Method::DormandPrince54 {
-        rtol: 1e-8,
-        atol: 1e-8,
-    });
+    let mut st = Stepper::<1>::new(Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 });
     let (mut t, mut y, mut f) = (0.0, [1.0], [-1.0]);
     let mut last_h = 0.0;
     for _ in 0..10 {
@@ -342,10 +300,7 @@ fn analytic_landing_keeps_unclipped_proposal() {
     let s2 = st.step(&mut Decay, s.t1, &s.y1, &s.f1, 10.0).unwrap();
     let h2 = s2.t1 - s2.t0;
     println!("step before the stop {last_h:.3e}, step after {h2:.3e}");
-    assert!(
-        h2 >= 0.5 * last_h,
-        "step after landing {h2:.3e} vs before {last_h:.3e}"
-    );
+    assert!(h2 >= 0.5 * last_h, "step after landing {h2:.3e} vs before {last_h:.3e}");
 }
 
 /// y′ = y² from y(0) = 1 is 1/(1 − t), which blows up at t = 1. The adaptive stepper cannot
@@ -366,20 +321,13 @@ fn analytic_step_too_small_at_a_pole() {
             Ok(())
         }
     }
-    let mut st = Stepper::<1>::new(Method::DormandPrince54 {
-        rtol: 1e-8,
-        atol: 1e-8,
-    });
+    let mut st = Stepper::<1>::new(Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 });
     let (mut t, mut y, mut f) = (0.0, [1.0], [1.0]);
     let mut n = 0;
     let t_s = loop {
         match st.step(&mut Blowup, t, &y, &f, 2.0) {
             Ok(s) => {
-                assert!(
-                    s.y1[0].is_finite(),
-                    "accepted a non-finite state at {}",
-                    s.t1
-                );
+                assert!(s.y1[0].is_finite(), "accepted a non-finite state at {}", s.t1);
                 (t, y, f) = (s.t1, s.y1, s.f1);
             }
             Err(StepError::StepTooSmall { t_s }) => break t_s,
@@ -388,10 +336,7 @@ fn analytic_step_too_small_at_a_pole() {
         n += 1;
         assert!(n < 100_000, "no StepTooSmall after {n} steps");
     };
-    println!(
-        "StepTooSmall at t = {t_s} after {n} steps, {} evaluations",
-        st.evaluations()
-    );
+    println!("StepTooSmall at t = {t_s} after {n} steps, {} evaluations", st.evaluations());
     assert!((t_s - 1.0).abs() < 1e-6, "t_s = {t_s}");
 }
 
@@ -410,13 +355,7 @@ fn analytic_system_error_propagates() {
             Ok(())
         }
     }
-    for m in [
-        Method::Rk4 { step_s: 0.03 },
-        Method::DormandPrince54 {
-            rtol: 1e-8,
-            atol: 1e-8,
-        },
-    ] {
+    for m in [Method::Rk4 { step_s: 0.03 }, Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 }] {
         let mut st = Stepper::<1>::new(m);
         let (mut t, mut y, mut f) = (0.0, [1.0], [-1.0]);
         let failed_at = loop {
@@ -426,10 +365,7 @@ fn analytic_system_error_propagates() {
                 Err(e) => panic!("{m:?}: unexpected {e:?}"),
             }
         };
-        assert!(
-            t <= 0.5 && failed_at > 0.5,
-            "{m:?}: at t = {t}, failed at {failed_at}"
-        );
+        assert!(t <= 0.5 && failed_at > 0.5, "{m:?}: at t = {t}, failed at {failed_at}");
     }
 }
 
@@ -449,17 +385,13 @@ fn analytic_evaluation_counts() {
     let mut st = Stepper::<1>::new(DP_FIXED);
     let f0 = [0.0];
     for k in 0..5 {
-        st.step_fixed(&mut sys, f64::from(k) * 0.1, &[1.0], &f0, 0.1)
-            .unwrap();
+        st.step_fixed(&mut sys, f64::from(k) * 0.1, &[1.0], &f0, 0.1).unwrap();
     }
     assert_eq!(st.evaluations(), 30);
     assert_eq!(sys.calls, 30);
 
     let mut sys = Oscillator { calls: 0 };
-    let mut st = Stepper::<2>::new(Method::DormandPrince54 {
-        rtol: 1e-8,
-        atol: 1e-8,
-    });
+    let mut st = Stepper::<2>::new(Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 });
     let steps = run(&mut st, &mut sys, 0.0, [1.0, 0.0], 5.0);
     let first = st.evaluations();
     assert_eq!(sys.calls, first + 1);
@@ -490,10 +422,7 @@ fn analytic_evaluation_counts() {
         }
     }
     let mut sys = Jump { calls: 0 };
-    let mut st = Stepper::<1>::new(Method::DormandPrince54 {
-        rtol: 1e-8,
-        atol: 1e-8,
-    });
+    let mut st = Stepper::<1>::new(Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 });
     let steps = run(&mut st, &mut sys, 0.0, [0.0], 2.0);
     let n = st.evaluations();
     assert_eq!(sys.calls, n + 1);
@@ -582,13 +511,6 @@ fn analytic_find_root_flat_and_tight() {
     let x = find_root(|x: f64| x.powi(9), -1.0, 3.0, -1.0, 3f64.powi(9), 1e-10);
     assert!(x.powi(9) >= 0.0 && x.abs() <= 1e-10, "x = {x}");
     let b = 1.0 + f64::EPSILON;
-    let x = find_root(
-        |x| x - 1.0 - 0.5 * f64::EPSILON,
-        1.0,
-        b,
-        -0.5 * f64::EPSILON,
-        0.5 * f64::EPSILON,
-        0.0,
-    );
+    let x = find_root(|x| x - 1.0 - 0.5 * f64::EPSILON, 1.0, b, -0.5 * f64::EPSILON, 0.5 * f64::EPSILON, 0.0);
     assert_eq!(x, b);
 }

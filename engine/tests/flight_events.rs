@@ -7,7 +7,7 @@ use hpr_engine::fixtures::{self, flat_env, test_aero, test_flight, vehicle};
 use hpr_engine::frames::{Launch, Vec3};
 use hpr_engine::ode::Method;
 use hpr_engine::recorder::{Event, EventKind, Memory, Phase, Recorder, RecorderStop, Sample, Termination};
-use hpr_engine::sim::{FreeStart, Simulation, SimError, UserEvent};
+use hpr_engine::sim::{FreeStart, SimError, Simulation, UserEvent};
 
 fn kinds(rec: &Memory) -> Vec<&'static str> {
     rec.events.iter().map(|e| e.kind.name()).collect()

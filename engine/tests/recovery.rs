@@ -53,21 +53,40 @@ fn analytic_descent_under_canopy_follows_tanh() {
 fn dual_deployment_triggers_on_their_roots() {
     let mut sim = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
     sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 1.0 });
-    sim.parachutes.push(Parachute { name: "main".into(), cd_s_m2: 4.0, trigger: Trigger::HeightOnDescent(300.0), lag_s: 1.5 });
+    sim.parachutes.push(Parachute {
+        name: "main".into(),
+        cd_s_m2: 4.0,
+        trigger: Trigger::HeightOnDescent(300.0),
+        lag_s: 1.5,
+    });
     let mut rec = Memory::default();
     let out = sim.run(&mut rec).unwrap();
     assert_eq!(out.termination, Termination::GroundHit);
     let names: Vec<&str> = rec.events.iter().map(|e| e.kind.name()).collect();
     assert_eq!(
         names,
-        ["liftoff", "rail_exit", "burnout", "apogee", "parachute_trigger", "parachute_open", "parachute_trigger", "parachute_open", "ground_hit"]
+        [
+            "liftoff",
+            "rail_exit",
+            "burnout",
+            "apogee",
+            "parachute_trigger",
+            "parachute_open",
+            "parachute_trigger",
+            "parachute_open",
+            "ground_hit"
+        ]
     );
     let t = |i: usize| rec.events[i].sample.t_s;
     assert_eq!(t(4), t(3));
     assert!((t(5) - t(4) - 1.0).abs() < 1e-12);
     assert!((t(7) - t(6) - 1.5).abs() < 1e-12);
     let site_h = sim.env.earth.site().h_m;
-    assert!((rec.events[6].sample.h_cm_m - site_h - 300.0).abs() < 1e-6, "main triggered at {} m", rec.events[6].sample.h_cm_m - site_h);
+    assert!(
+        (rec.events[6].sample.h_cm_m - site_h - 300.0).abs() < 1e-6,
+        "main triggered at {} m",
+        rec.events[6].sample.h_cm_m - site_h
+    );
     // Landing: the main's terminal speed at the ground's density, within 1% (it has had over
     // 250 m to settle; the time constant v_t/g is about a second).
     let hit = rec.events.last().unwrap();
@@ -102,8 +121,15 @@ fn a_timer_after_burnout_opens_the_canopy() {
     assert_eq!(apogee.sample.phase, Phase::Descent);
 
     let mut bad = test_flight(Wind::CALM);
-    bad.parachutes.push(Parachute { name: "x".into(), cd_s_m2: 0.5, trigger: Trigger::AfterEvent { event: "lunch".into(), delay_s: 1.0 }, lag_s: 0.0 });
-    assert!(matches!(bad.run(&mut Memory::default()), Err(hpr_engine::sim::SimError::Input { field, .. }) if field == "parachutes[0].trigger.event"));
+    bad.parachutes.push(Parachute {
+        name: "x".into(),
+        cd_s_m2: 0.5,
+        trigger: Trigger::AfterEvent { event: "lunch".into(), delay_s: 1.0 },
+        lag_s: 0.0,
+    });
+    assert!(
+        matches!(bad.run(&mut Memory::default()), Err(hpr_engine::sim::SimError::Input { field, .. }) if field == "parachutes[0].trigger.event")
+    );
 }
 
 /// A canopy with no lag opens at the instant of its trigger (Prometheus 2022's are so), and
@@ -142,7 +168,12 @@ fn a_zero_lag_canopy_opens_at_its_trigger_and_reports_stay_in_order() {
     let mut sim = test_flight(Wind::CALM);
     sim.settings.rows_every_s = Some(0.05);
     sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 0.0 });
-    sim.parachutes.push(Parachute { name: "main".into(), cd_s_m2: 3.0, trigger: Trigger::HeightOnDescent(400.0), lag_s: 0.0 });
+    sim.parachutes.push(Parachute {
+        name: "main".into(),
+        cd_s_m2: 3.0,
+        trigger: Trigger::HeightOnDescent(400.0),
+        lag_s: 0.0,
+    });
     let mut rec = Order::default();
     sim.run(&mut rec).unwrap();
     assert!(rec.bad.is_empty(), "out of order: {:?}", &rec.bad[..rec.bad.len().min(5)]);
@@ -168,13 +199,25 @@ fn regress_an_opening_sample_carries_the_canopy() {
     let fly = |tol: f64| {
         let mut sim = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
         sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 1.0 });
-        sim.parachutes.push(Parachute { name: "main".into(), cd_s_m2: 4.0, trigger: Trigger::HeightOnDescent(300.0), lag_s: 1.5 });
+        sim.parachutes.push(Parachute {
+            name: "main".into(),
+            cd_s_m2: 4.0,
+            trigger: Trigger::HeightOnDescent(300.0),
+            lag_s: 1.5,
+        });
         sim.settings.method = hpr_engine::ode::Method::DormandPrince54 { rtol: tol, atol: tol };
         let mut rec = Memory::default();
         sim.run(&mut rec).unwrap();
         let dry = sim.vehicle.dry().cg();
-        let opens: Vec<_> = rec.events.iter().filter(|e| matches!(e.kind, EventKind::ParachuteOpen { .. })).map(|e| e.sample).collect();
-        let peak = rec.steps.iter().chain(rec.events.iter().map(|e| &e.sample)).filter(|s| s.phase != Phase::Pad).map(|s| s.velocity_and_acceleration_of(&dry).1.norm()).fold(0.0, f64::max);
+        let opens: Vec<_> =
+            rec.events.iter().filter(|e| matches!(e.kind, EventKind::ParachuteOpen { .. })).map(|e| e.sample).collect();
+        let peak = rec
+            .steps
+            .iter()
+            .chain(rec.events.iter().map(|e| &e.sample))
+            .filter(|s| s.phase != Phase::Pad)
+            .map(|s| s.velocity_and_acceleration_of(&dry).1.norm())
+            .fold(0.0, f64::max);
         (opens, peak, dry)
     };
     let (opens, peak8, dry) = fly(1e-8);

@@ -21,8 +21,7 @@
 
 use hpr_engine::frames::Mat3;
 use hpr_engine::rocket::{
-    cp_station_m, Airframe, Component, FinSet, MassOverride, NoseCone, NoseShape, PartMass, Placed,
-    Transition,
+    cp_station_m, Airframe, Component, FinSet, MassOverride, NoseCone, NoseShape, PartMass, Placed, Transition,
 };
 use serde_json::Value;
 use std::f64::consts::PI;
@@ -35,37 +34,23 @@ const REL_TOL: f64 = 1e-9;
 fn reference_dir() -> PathBuf {
     std::env::var_os("HPR_REFERENCE_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../shared/reference"
-            ))
-        })
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/reference")))
 }
 
 fn load(case: &str) -> Value {
-    let path = reference_dir()
-        .join("rocketpy/cases")
-        .join(format!("{case}_inputs.json"));
+    let path = reference_dir().join("rocketpy/cases").join(format!("{case}_inputs.json"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-        panic!(
-            "reference data missing: cannot read {} ({e}); set HPR_REFERENCE_DIR",
-            path.display()
-        )
+        panic!("reference data missing: cannot read {} ({e}); set HPR_REFERENCE_DIR", path.display())
     });
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON ({e})", path.display()))
 }
 
 fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("field {key} missing or not a number in {v}"))
+    v[key].as_f64().unwrap_or_else(|| panic!("field {key} missing or not a number in {v}"))
 }
 
 fn z_of(surface: &Value) -> f64 {
-    surface["position_rocket_frame_xyz"][2]
-        .as_f64()
-        .expect("surface position z")
+    surface["position_rocket_frame_xyz"][2].as_f64().expect("surface position z")
 }
 
 /// A RocketPy case rebuilt as an hpr airframe, with what the test compares.
@@ -94,21 +79,12 @@ fn build(name: &'static str) -> Case {
         Some("nose_to_tail") => -1.0,
         other => panic!("{name}: unknown coordinate_system_orientation {other:?}"),
     };
-    let surfaces = rocket["aerodynamic_surfaces"]
-        .as_array()
-        .expect("aerodynamic_surfaces")
-        .clone();
-    let nose = surfaces
-        .iter()
-        .find(|s| s["type"] == "NoseCone")
-        .expect("a nose cone");
+    let surfaces = rocket["aerodynamic_surfaces"].as_array().expect("aerodynamic_surfaces").clone();
+    let nose = surfaces.iter().find(|s| s["type"] == "NoseCone").expect("a nose cone");
     let z_nose = z_of(nose);
     let station = |z: f64| sigma * (z_nose - z);
     // The airframe's mass is RocketPy's declared one; the parts weigh nothing here.
-    let no_mass = PartMass::Given {
-        mass_kg: 0.0,
-        cg_from_fore_m: None,
-    };
+    let no_mass = PartMass::Given { mass_kg: 0.0, cg_from_fore_m: None };
     let mut components = Vec::new();
     for s in &surfaces {
         let at = station(z_of(s));
@@ -163,10 +139,7 @@ fn build(name: &'static str) -> Case {
             }),
             other => panic!("{name}: surface type {other:?} not mapped in this test"),
         };
-        components.push(Placed {
-            station_m: at,
-            component,
-        });
+        components.push(Placed { station_m: at, component });
     }
     let i = &rocket["inertia_without_motor_about_own_cm_kgm2"];
     let inertia = nalgebra::Matrix3::new(
@@ -185,8 +158,7 @@ fn build(name: &'static str) -> Case {
         cg_station_m: station(num(&rocket, "center_of_mass_without_motor_m")),
         inertia_cg: Mat3::from_raw(inertia),
     };
-    let airframe =
-        Airframe::new(components, Some(mass_override)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let airframe = Airframe::new(components, Some(mass_override)).unwrap_or_else(|e| panic!("{name}: {e}"));
     Case {
         name,
         airframe,
@@ -217,11 +189,7 @@ fn val_rocketpy_surface_slopes_and_centres_of_pressure() {
         let case = build(name);
         let ours = case.airframe.lift_surfaces(case.reference_area_m2);
         let theirs = case.rocket["aerodynamic_surfaces"].as_array().unwrap();
-        assert_eq!(
-            ours.len(),
-            theirs.len(),
-            "{name}: one lift surface per RocketPy surface"
-        );
+        assert_eq!(ours.len(), theirs.len(), "{name}: one lift surface per RocketPy surface");
         for (o, t) in ours.iter().zip(theirs) {
             let area_ratio = num(t, "reference_area") / case.reference_area_m2;
             for p in t["rocketpy_clalpha_vs_mach"].as_array().unwrap() {
@@ -239,17 +207,10 @@ fn val_rocketpy_surface_slopes_and_centres_of_pressure() {
             let cp = case.station(z_of(t)) + num(t, "cpz");
             let e = (o.station_m - cp).abs();
             worst_cp_m = worst_cp_m.max(e);
-            assert!(
-                e < REL_TOL * cp.abs().max(1.0),
-                "{name} {}: CP station {} vs RocketPy {cp}",
-                o.name,
-                o.station_m
-            );
+            assert!(e < REL_TOL * cp.abs().max(1.0), "{name} {}: CP station {} vs RocketPy {cp}", o.name, o.station_m);
         }
     }
-    eprintln!(
-        "worst relative CNα difference {worst_slope:e}; worst CP difference {worst_cp_m:e} m"
-    );
+    eprintln!("worst relative CNα difference {worst_slope:e}; worst CP difference {worst_cp_m:e} m");
 }
 
 /// The whole rocket's centre of pressure against Mach and RocketPy's static margin at t = 0,
@@ -268,22 +229,14 @@ fn val_rocketpy_static_margin_and_total_cp() {
             let e = (ours - case.station(z_cp)).abs();
             worst_cp = worst_cp.max(e);
             // A station of about 1 m: 1e-9 relative is 1e-9 m.
-            assert!(
-                e < REL_TOL,
-                "{name}: total CP at Mach {mach} {ours} vs RocketPy {}",
-                case.station(z_cp)
-            );
+            assert!(e < REL_TOL, "{name}: total CP at Mach {mach} {ours} vs RocketPy {}", case.station(z_cp));
         }
         let cg = case.station(num(&case.rocket, "center_of_mass_t0_m"));
         let margin = (cp_station_m(&surfaces, 0.0).unwrap() - cg) / (2.0 * case.radius_m);
         let theirs = num(&case.rocket, "static_margin_t0_cal");
         let e = rel(margin, theirs);
         worst_margin = worst_margin.max(e);
-        assert!(
-            e < REL_TOL,
-            "{}: static margin {margin} vs RocketPy {theirs} calibres",
-            case.name
-        );
+        assert!(e < REL_TOL, "{}: static margin {margin} vs RocketPy {theirs} calibres", case.name);
     }
     eprintln!("worst total-CP difference {worst_cp:e} m; worst relative static-margin difference {worst_margin:e}");
 }
@@ -310,11 +263,7 @@ fn val_rocketpy_fin_interference_and_roll_geometry() {
                 ] {
                     let e = rel(ours, num(g, key));
                     worst = worst.max(e);
-                    assert!(
-                        e < REL_TOL,
-                        "{name}: {key} {ours} vs RocketPy {}",
-                        num(g, key)
-                    );
+                    assert!(e < REL_TOL, "{name}: {key} {ours} vs RocketPy {}", num(g, key));
                 }
             }
         }
@@ -328,21 +277,10 @@ fn val_rocketpy_declared_mass_becomes_the_airframe_mass() {
     for name in CASES {
         let case = build(name);
         let rb = case.airframe.mass_properties();
-        assert_eq!(
-            rb.mass_kg,
-            num(&case.rocket, "mass_without_motor_kg"),
-            "{name}"
-        );
+        assert_eq!(rb.mass_kg, num(&case.rocket, "mass_without_motor_kg"), "{name}");
         let cg = case.station(num(&case.rocket, "center_of_mass_without_motor_m"));
-        assert!(
-            (rb.cg_station_m - cg).abs() < 1e-15,
-            "{name}: {} vs {cg}",
-            rb.cg_station_m
-        );
-        let i33 = num(
-            &case.rocket["inertia_without_motor_about_own_cm_kgm2"],
-            "I_33",
-        );
+        assert!((rb.cg_station_m - cg).abs() < 1e-15, "{name}: {} vs {cg}", rb.cg_station_m);
+        let i33 = num(&case.rocket["inertia_without_motor_about_own_cm_kgm2"], "I_33");
         assert_eq!(rb.inertia_cg.m[(2, 2)], i33, "{name}");
     }
 }

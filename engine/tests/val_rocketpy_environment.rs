@@ -57,7 +57,11 @@ fn num(v: &Value, key: &str) -> f64 {
 }
 
 fn site_of(env: &Value) -> Geodetic {
-    Geodetic { lat_rad: num(env, "latitude_deg").to_radians(), lon_rad: num(env, "longitude_deg").to_radians(), h_m: num(env, "elevation_m") }
+    Geodetic {
+        lat_rad: num(env, "latitude_deg").to_radians(),
+        lon_rad: num(env, "longitude_deg").to_radians(),
+        h_m: num(env, "elevation_m"),
+    }
 }
 
 fn is_somigliana(env: &Value) -> bool {
@@ -164,7 +168,10 @@ fn val_rocketpy_pad_isa() {
             worst[i] = worst[i].max(d[i].abs());
         }
     }
-    eprintln!("worst |hpr/RocketPy − 1|: p {:.2e}, T {:.2e}, rho {:.2e}, a {:.2e}, mu {:.2e}", worst[0], worst[1], worst[2], worst[3], worst[4]);
+    eprintln!(
+        "worst |hpr/RocketPy − 1|: p {:.2e}, T {:.2e}, rho {:.2e}, a {:.2e}, mu {:.2e}",
+        worst[0], worst[1], worst[2], worst[3], worst[4]
+    );
 }
 
 // --- RocketPy 1.13.0's sampled profiles, rebuilt from the facts of its environment code ---
@@ -206,7 +213,9 @@ impl NaturalSpline {
         let i = self.xs.partition_point(|&v| v <= x).clamp(1, self.xs.len() - 1) - 1;
         let h = self.xs[i + 1] - self.xs[i];
         let (p, q) = ((self.xs[i + 1] - x) / h, (x - self.xs[i]) / h);
-        p * self.ys[i] + q * self.ys[i + 1] + ((p * p * p - p) * self.m[i] + (q * q * q - q) * self.m[i + 1]) * h * h / 6.0
+        p * self.ys[i]
+            + q * self.ys[i + 1]
+            + ((p * p * p - p) * self.m[i] + (q * q * q - q) * self.m[i + 1]) * h * h / 6.0
     }
 }
 
@@ -218,9 +227,17 @@ fn rocketpy_grid() -> Vec<f64> {
 
 /// RocketPy's Somigliana gravity, with the constants as its code gives them.
 fn rocketpy_somigliana(lat_deg: f64, h: f64) -> f64 {
-    let (a, f, m, g_e, k, e2) = (6_378_137.0, 1.0 / 298.257_223_563, 3.449_786_506_841e-3, 9.780_325_335_9, 1.931_852_652_458e-3, 6.694_379_990_141e-3);
+    let (a, f, m, g_e, k, e2) = (
+        6_378_137.0,
+        1.0 / 298.257_223_563,
+        3.449_786_506_841e-3,
+        9.780_325_335_9,
+        1.931_852_652_458e-3,
+        6.694_379_990_141e-3,
+    );
     let s2 = lat_deg.to_radians().sin().powi(2);
-    (1.0 - h * 2.0 / a * (1.0 + f + m - 2.0 * f * s2) + 3.0 * h * h / (a * a)) * g_e * (1.0 + k * s2) / (1.0 - e2 * s2).sqrt()
+    (1.0 - h * 2.0 / a * (1.0 + f + m - 2.0 * f * s2) + 3.0 * h * h / (a * a)) * g_e * (1.0 + k * s2)
+        / (1.0 - e2 * s2).sqrt()
 }
 
 /// RocketPy's standard-atmosphere layers: base geopotential heights, temperatures, lapse rates
@@ -229,7 +246,8 @@ fn rocketpy_somigliana(lat_deg: f64, h: f64) -> f64 {
 const RP_H: [f64; 9] = [-2e3, 0.0, 11e3, 20e3, 32e3, 47e3, 51e3, 71e3, 80e3];
 const RP_T: [f64; 9] = [301.15, 288.15, 216.65, 216.65, 228.65, 270.65, 270.65, 214.65, 196.65];
 const RP_L: [f64; 9] = [-6.5e-3, -6.5e-3, 0.0, 1e-3, 2.8e-3, 0.0, -2.8e-3, -2e-3, 0.0];
-const RP_P: [f64; 9] = [1.27774e5, 1.01325e5, 2.26320e4, 5.47487e3, 8.680164e2, 1.10906e2, 6.69384e1, 3.95639e0, 8.86272e-2];
+const RP_P: [f64; 9] =
+    [1.27774e5, 1.01325e5, 2.26320e4, 5.47487e3, 8.680164e2, 1.10906e2, 6.69384e1, 3.95639e0, 8.86272e-2];
 const RP_RADIUS_M: f64 = 6.3781e6;
 const RP_R: f64 = 287.052_87;
 const RP_G: f64 = 9.806_65;

@@ -13,9 +13,8 @@ use hpr_engine::motor::{parse_eng, Grains, Motor, Propellant, ThrustCurve};
 use serde_json::Value;
 
 fn reference_dir() -> PathBuf {
-    let dir = std::env::var("HPR_REFERENCE_DIR").unwrap_or_else(|_| {
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/reference").to_owned()
-    });
+    let dir = std::env::var("HPR_REFERENCE_DIR")
+        .unwrap_or_else(|_| concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/reference").to_owned());
     let dir = PathBuf::from(dir);
     assert!(
         dir.join("rocketpy").is_dir() && dir.join("openrocket").is_dir(),
@@ -26,15 +25,12 @@ fn reference_dir() -> PathBuf {
 }
 
 fn read_json(path: &Path) -> Value {
-    let text =
-        fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()))
 }
 
 fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("`{key}` is not a number in {v}"))
+    v[key].as_f64().unwrap_or_else(|| panic!("`{key}` is not a number in {v}"))
 }
 
 fn series(v: &Value, key: &str) -> Vec<f64> {
@@ -105,12 +101,7 @@ fn case(name: &'static str) -> Case {
         reference_pressure_pa: None,
     };
     motor.validate().expect("the example motor is valid");
-    Case {
-        name,
-        motor,
-        json: m,
-        csys,
-    }
+    Case { name, motor, json: m, csys }
 }
 
 const CASES: [&str; 4] = ["calisto", "valetudo", "ndrt2020", "prometheus2022"];
@@ -118,10 +109,7 @@ const CASES: [&str; 4] = ["calisto", "valetudo", "ndrt2020", "prometheus2022"];
 /// Largest |ours − RocketPy's| over the samples, divided by `scale`.
 fn worst(ours: &[f64], theirs: &[f64], scale: f64) -> f64 {
     assert_eq!(ours.len(), theirs.len());
-    ours.iter()
-        .zip(theirs)
-        .map(|(a, b)| (a - b).abs() / scale)
-        .fold(0.0, f64::max)
+    ours.iter().zip(theirs).map(|(a, b)| (a - b).abs() / scale).fold(0.0, f64::max)
 }
 
 /// The scalar summaries: the same curve integrated by the trapezoid rule gives RocketPy's
@@ -133,24 +121,13 @@ fn val_rocketpy_motor_impulse_mass_exhaust_velocity() {
         let m = &c.json;
         let rel = |ours: f64, theirs: f64| ((ours - theirs) / theirs).abs();
         let d_i = rel(c.motor.curve.total_impulse_ns(), num(m, "total_impulse_Ns"));
-        let d_m = rel(
-            c.motor.propellant.initial_mass_kg(),
-            num(m, "propellant_initial_mass_kg"),
-        );
-        let d_c = rel(
-            c.motor.exhaust_velocity_m_s(),
-            num(m, "exhaust_velocity_m_s"),
-        );
+        let d_m = rel(c.motor.propellant.initial_mass_kg(), num(m, "propellant_initial_mass_kg"));
+        let d_c = rel(c.motor.exhaust_velocity_m_s(), num(m, "exhaust_velocity_m_s"));
         let d_b = rel(c.motor.burn_time_s(), num(m, "burn_out_time_s"));
-        eprintln!(
-            "{name}: impulse {d_i:.1e}, propellant mass {d_m:.1e}, exhaust velocity {d_c:.1e}"
-        );
+        eprintln!("{name}: impulse {d_i:.1e}, propellant mass {d_m:.1e}, exhaust velocity {d_c:.1e}");
         // Same formulas on the same numbers; only the order of the floating-point sums differs
         // (RocketPy integrates with numpy), a few ulps over 10–40 terms.
-        assert!(
-            d_i < 1e-12 && d_m < 1e-12 && d_c < 1e-12 && d_b == 0.0,
-            "{name}"
-        );
+        assert!(d_i < 1e-12 && d_m < 1e-12 && d_c < 1e-12 && d_b == 0.0, "{name}");
     }
 }
 
@@ -177,8 +154,7 @@ fn val_rocketpy_motor_timeseries() {
         let m0 = c.motor.propellant.initial_mass_kg();
         let dry = c.motor.dry_mass_kg;
         let (dry_it, dry_ia) = c.motor.dry_inertia_kgm2;
-        let (mut mass, mut total, mut cg, mut i11, mut i33) =
-            (vec![], vec![], vec![], vec![], vec![]);
+        let (mut mass, mut total, mut cg, mut i11, mut i33) = (vec![], vec![], vec![], vec![], vec![]);
         let (mut r_i, mut h) = (vec![], vec![]);
         for &t_s in &t {
             let p = c.motor.propellant_at(t_s);
@@ -214,44 +190,22 @@ fn val_rocketpy_motor_timeseries() {
              I_11 {d_i11:.2e} of I0, I_33 {d_i33:.2e} of I0",
             c.name
         );
-        let inertia_tol = if matches!(c.motor.propellant, Propellant::Grains(_)) {
-            3e-4
-        } else {
-            5e-3
-        };
-        assert!(
-            d_mass < 3e-4,
-            "{name}: propellant mass differs by {d_mass:.2e} of m0"
-        );
-        assert!(
-            d_total < 3e-4,
-            "{name}: total mass differs by {d_total:.2e}"
-        );
+        let inertia_tol = if matches!(c.motor.propellant, Propellant::Grains(_)) { 3e-4 } else { 5e-3 };
+        assert!(d_mass < 3e-4, "{name}: propellant mass differs by {d_mass:.2e} of m0");
+        assert!(d_total < 3e-4, "{name}: total mass differs by {d_total:.2e}");
         // CG shifts are mass differences times lever arms under 0.1 m: 3e-4 · 0.1 m.
         assert!(d_cg < 3e-5, "{name}: CG differs by {d_cg:.2e} m");
-        assert!(
-            d_i11 < inertia_tol,
-            "{name}: I_11 differs by {d_i11:.2e} of I0"
-        );
-        assert!(
-            d_i33 < inertia_tol,
-            "{name}: I_33 differs by {d_i33:.2e} of I0"
-        );
+        assert!(d_i11 < inertia_tol, "{name}: I_11 differs by {d_i11:.2e} of I0");
+        assert!(d_i33 < inertia_tol, "{name}: I_33 differs by {d_i33:.2e} of I0");
         if !r_i.is_empty() {
             let rp_r = series(ts, "grain_inner_radius_m");
             let rp_h = series(ts, "grain_height_m");
             let d_r = worst(&r_i, &rp_r, rp_r[0]);
             let d_h = worst(&h, &rp_h, rp_h[0]);
-            eprintln!(
-                "{}: core radius {d_r:.2e} of r_i0, grain height {d_h:.2e} of h0",
-                c.name
-            );
+            eprintln!("{}: core radius {d_r:.2e} of r_i0, grain height {d_h:.2e} of h0", c.name);
             // The geometry carries the same interpolation error as the mass: measured at most
             // 1.05e-4 of r_i0 and 2.6e-5 of h0 (Calisto).
-            assert!(
-                d_r < 3e-4 && d_h < 3e-4,
-                "{name}: grain geometry {d_r:.2e}, {d_h:.2e}"
-            );
+            assert!(d_r < 3e-4 && d_h < 3e-4, "{name}: grain geometry {d_r:.2e}, {d_h:.2e}");
         }
     }
 }
@@ -265,10 +219,7 @@ fn val_rocketpy_motor_eng_curves_match_rocketpy() {
     for (name, file) in [
         ("calisto", "data/motors/cesaroni/Cesaroni_M1670.eng"),
         ("ndrt2020", "data/motors/cesaroni/Cesaroni_4895L1395-P.eng"),
-        (
-            "prometheus2022",
-            "data/motors/cesaroni/Cesaroni_7579M1520-P.eng",
-        ),
+        ("prometheus2022", "data/motors/cesaroni/Cesaroni_7579M1520-P.eng"),
     ] {
         let bytes = fs::read(root.join(file)).expect("motor file");
         let motors = parse_eng(&bytes).unwrap_or_else(|e| panic!("{file}: {e}"));
@@ -284,10 +235,7 @@ fn val_rocketpy_motor_eng_curves_match_rocketpy() {
         // interpolation at 3.433 s, which ours repeats to rounding.
         assert!(worst_f < 1e-9, "{file}: thrust differs by {worst_f} N");
         let d_i = (ours.impulse_ns(t_end) - theirs.total_impulse_ns()).abs();
-        assert!(
-            d_i < 1e-9,
-            "{file}: impulse to {t_end} s differs by {d_i} N·s"
-        );
+        assert!(d_i < 1e-9, "{file}: impulse to {t_end} s differs by {d_i} N·s");
     }
 }
 
@@ -296,19 +244,13 @@ fn val_rocketpy_motor_eng_curves_match_rocketpy() {
 fn val_rocketpy_motor_every_reference_eng_file_parses() {
     let root = reference_dir();
     let mut files = Vec::new();
-    let mut stack = vec![
-        root.join("rocketpy/data/motors"),
-        root.join("openrocket/motors"),
-    ];
+    let mut stack = vec![root.join("rocketpy/data/motors"), root.join("openrocket/motors")];
     while let Some(dir) = stack.pop() {
         for entry in fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
             let path = entry.expect("dir entry").path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("eng"))
-            {
+            } else if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("eng")) {
                 files.push(path);
             }
         }
@@ -317,40 +259,19 @@ fn val_rocketpy_motor_every_reference_eng_file_parses() {
     // 3 Cesaroni and 1 AeroTech in RocketPy's data, 29 exported from OpenRocket.
     assert_eq!(files.len(), 33, "reference .eng files: {files:?}");
     for path in &files {
-        let motors = parse_eng(&fs::read(path).expect("read"))
-            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let motors = parse_eng(&fs::read(path).expect("read")).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert_eq!(motors.len(), 1, "{}", path.display());
         let m = &motors[0];
         let c = &m.curve;
         assert_eq!(c.knots_s()[0], 0.0);
-        assert!(
-            c.total_impulse_ns() > 1.0 && c.total_impulse_ns() < 20_000.0,
-            "{}",
-            path.display()
-        );
-        assert!(
-            m.diameter_m >= 0.010 && m.diameter_m <= 0.2,
-            "{}",
-            path.display()
-        );
-        assert!(
-            m.length_m > m.diameter_m && m.length_m < 2.0,
-            "{}",
-            path.display()
-        );
-        assert!(
-            m.propellant_mass_kg > 0.0 && m.propellant_mass_kg < m.total_mass_kg,
-            "{}",
-            path.display()
-        );
+        assert!(c.total_impulse_ns() > 1.0 && c.total_impulse_ns() < 20_000.0, "{}", path.display());
+        assert!(m.diameter_m >= 0.010 && m.diameter_m <= 0.2, "{}", path.display());
+        assert!(m.length_m > m.diameter_m && m.length_m < 2.0, "{}", path.display());
+        assert!(m.propellant_mass_kg > 0.0 && m.propellant_mass_kg < m.total_mass_kg, "{}", path.display());
         // Effective exhaust velocity of amateur solid and hybrid motors: black powder about
         // 500–800 m/s, composites 1500–2300 m/s.
         let c_eff = c.total_impulse_ns() / m.propellant_mass_kg;
-        assert!(
-            (400.0..2500.0).contains(&c_eff),
-            "{}: c = {c_eff} m/s",
-            path.display()
-        );
+        assert!((400.0..2500.0).contains(&c_eff), "{}: c = {c_eff} m/s", path.display());
     }
 }
 
@@ -367,34 +288,19 @@ fn val_openrocket_motor_files_match_database() {
     let mut worst_mass: f64 = 0.0;
     for e in entries {
         let file = e["eng_file"].as_str().expect("eng_file");
-        let motors = parse_eng(&fs::read(dir.join(file)).expect("read"))
-            .unwrap_or_else(|err| panic!("{file}: {err}"));
+        let motors = parse_eng(&fs::read(dir.join(file)).expect("read")).unwrap_or_else(|err| panic!("{file}: {err}"));
         let m = &motors[0];
         assert_eq!(m.designation, e["designation"].as_str().unwrap(), "{file}");
-        assert_eq!(
-            m.manufacturer,
-            e["manufacturer_token_in_eng"].as_str().unwrap(),
-            "{file}"
-        );
+        assert_eq!(m.manufacturer, e["manufacturer_token_in_eng"].as_str().unwrap(), "{file}");
         assert_eq!(m.delays, e["standard_delays"].as_str().unwrap(), "{file}");
         // Millimetres to metres: one rounding.
-        assert!(
-            (m.diameter_m - num(e, "diameter_m")).abs() < 1e-12,
-            "{file}"
-        );
+        assert!((m.diameter_m - num(e, "diameter_m")).abs() < 1e-12, "{file}");
         assert!((m.length_m - num(e, "length_m")).abs() < 1e-12, "{file}");
         // The database's propellant mass is launch − burnout mass, one subtraction away from
         // the header's number.
-        assert!(
-            (m.propellant_mass_kg - num(e, "propellant_mass_kg")).abs() < 1e-15,
-            "{file}"
-        );
+        assert!((m.propellant_mass_kg - num(e, "propellant_mass_kg")).abs() < 1e-15, "{file}");
         assert_eq!(m.total_mass_kg, num(e, "launch_mass_kg"), "{file}");
-        assert_eq!(
-            m.curve.knots_s().len(),
-            e["data_points"].as_u64().unwrap() as usize,
-            "{file}"
-        );
+        assert_eq!(m.curve.knots_s().len(), e["data_points"].as_u64().unwrap() as usize, "{file}");
         assert_eq!(m.curve.burn_time_s(), num(e, "last_time_point_s"), "{file}");
         let i_or = num(e, "total_impulse_Ns");
         worst_impulse = worst_impulse.max(((m.curve.total_impulse_ns() - i_or) / i_or).abs());
@@ -415,10 +321,7 @@ fn val_openrocket_motor_files_match_database() {
         };
         motor.validate().expect("valid");
         let cgt = &e["cg_vs_time"];
-        for (t, m_or) in series(cgt, "time_s")
-            .into_iter()
-            .zip(series(cgt, "mass_kg"))
-        {
+        for (t, m_or) in series(cgt, "time_s").into_iter().zip(series(cgt, "mass_kg")) {
             let ours = motor.propellant_at(t).mass_kg + motor.dry_mass_kg;
             worst_mass = worst_mass.max((ours - m_or).abs() / m.total_mass_kg);
         }
@@ -426,9 +329,6 @@ fn val_openrocket_motor_files_match_database() {
     eprintln!("OpenRocket: total impulse {worst_impulse:.1e} relative, mass at knots {worst_mass:.1e} of launch mass");
     // Both are trapezoid sums over the same points; OpenRocket accumulates the mass knot by
     // knot, so only summation order differs.
-    assert!(
-        worst_impulse < 1e-12,
-        "impulse differs by {worst_impulse:.1e}"
-    );
+    assert!(worst_impulse < 1e-12, "impulse differs by {worst_impulse:.1e}");
     assert!(worst_mass < 1e-12, "mass curve differs by {worst_mass:.1e}");
 }

@@ -25,11 +25,15 @@ fn bench_fly(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("hpr98-l");
     g.bench_function("engine", |b| b.iter(|| sim.run(&mut Discard).unwrap()));
-    g.bench_function("summary", |b| b.iter(|| stream::fly(&sim, None, u64::MAX, |line| {
-        black_box(line);
-        Ok(())
-    })
-    .unwrap()));
+    g.bench_function("summary", |b| {
+        b.iter(|| {
+            stream::fly(&sim, None, u64::MAX, |line| {
+                black_box(line);
+                Ok(())
+            })
+            .unwrap()
+        })
+    });
     g.bench_function("ndjson_rows_0.1s", |b| {
         b.iter(|| {
             let mut out = Vec::with_capacity(first.len());
@@ -41,7 +45,10 @@ fn bench_fly(c: &mut Criterion) {
 }
 
 fn config() -> Criterion {
-    Criterion::default().sample_size(30).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3))
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3))
 }
 
 criterion_group! {

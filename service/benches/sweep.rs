@@ -35,18 +35,22 @@ fn bench_sweep(c: &mut Criterion) {
 }
 
 fn bench_plan(c: &mut Criterion, name: &str, tolerance: Option<f64>) {
-    let plan = request(tolerance).check(&SweepLimits { max_runs: RUNS, flight: FlightLimits::default() }).expect("the request checks");
+    let plan = request(tolerance)
+        .check(&SweepLimits { max_runs: RUNS, flight: FlightLimits::default() })
+        .expect("the request checks");
     let mut g = c.benchmark_group(name);
     g.throughput(Throughput::Elements(RUNS));
     g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(14));
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         g.bench_function(format!("{threads}_threads"), |b| {
-            b.iter(|| run_sweep(&plan, &pool, 64, &|| false, &NoHooks, |chunk, _| {
-                std::hint::black_box(chunk);
-                Ok(())
+            b.iter(|| {
+                run_sweep(&plan, &pool, 64, &|| false, &NoHooks, |chunk, _| {
+                    std::hint::black_box(chunk);
+                    Ok(())
+                })
+                .unwrap()
             })
-            .unwrap())
         });
     }
     g.finish();

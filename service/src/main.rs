@@ -75,7 +75,9 @@ fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> R
     use std::io::IsTerminal;
     let text = std::fs::read(&file).map_err(|e| format!("{}: {e}", file.display()))?;
     let req: SweepRequest = parse_body(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-    let plan = req.check(&SweepLimits { max_runs: u64::MAX, flight: FlightLimits::default() }).map_err(|e| format!("{}: {e}", file.display()))?;
+    let plan = req
+        .check(&SweepLimits { max_runs: u64::MAX, flight: FlightLimits::default() })
+        .map_err(|e| format!("{}: {e}", file.display()))?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
     let bar = !quiet && std::io::stderr().is_terminal();
     let stdout = std::io::stdout();
@@ -87,7 +89,12 @@ fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> R
         if bar {
             const W: u64 = 30;
             let filled = (done * W / total.max(1)) as usize;
-            eprint!("\r[{}{}] {done}/{total} runs, {:.1} s", "#".repeat(filled), " ".repeat(W as usize - filled), t0.elapsed().as_secs_f64());
+            eprint!(
+                "\r[{}{}] {done}/{total} runs, {:.1} s",
+                "#".repeat(filled),
+                " ".repeat(W as usize - filled),
+                t0.elapsed().as_secs_f64()
+            );
         }
         Ok(())
     });
@@ -109,17 +116,23 @@ fn serve(settings: hpr_service::server::Settings) -> Result<(), String> {
     use hpr_service::server::{init_logging, serve, AppState};
     init_logging(settings.log_json);
     let io_threads = settings.io_threads.max(1);
-    let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(io_threads).enable_all().build().map_err(|e| e.to_string())?;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(io_threads)
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())?;
     rt.block_on(async move {
         let state = AppState::new(settings.clone()).map_err(|e| e.to_string())?;
-        let listener = tokio::net::TcpListener::bind(settings.addr).await.map_err(|e| format!("{}: {e}", settings.addr))?;
+        let listener =
+            tokio::net::TcpListener::bind(settings.addr).await.map_err(|e| format!("{}: {e}", settings.addr))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
         let shown = serde_json::to_string(&settings).expect("settings serialize");
         tracing::info!(settings = %shown, pool_threads = state.pool_threads(), "settings");
         eprintln!("hpr: settings {shown} (flight pool: {} threads)", state.pool_threads());
         eprintln!("hpr: listening on {addr}");
         let signal = async {
-            let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).expect("a SIGTERM handler installs");
+            let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
+                .expect("a SIGTERM handler installs");
             tokio::select! {
                 _ = term.recv() => {}
                 _ = tokio::signal::ctrl_c() => {}
@@ -133,7 +146,10 @@ fn serve(settings: hpr_service::server::Settings) -> Result<(), String> {
 
 fn load(file: Option<std::path::PathBuf>, example: Option<String>) -> Result<Flight, String> {
     let (text, what) = match (file, example) {
-        (Some(path), None) => (std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?, path.display().to_string()),
+        (Some(path), None) => (
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+            path.display().to_string(),
+        ),
         (None, Some(name)) => (
             examples::text(&name)
                 .ok_or_else(|| format!("no example named {name:?}; `hpr examples` lists them"))?
@@ -154,7 +170,8 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Example { name } => {
-            let text = examples::text(&name).ok_or_else(|| format!("no example named {name:?}; `hpr examples` lists them"))?;
+            let text =
+                examples::text(&name).ok_or_else(|| format!("no example named {name:?}; `hpr examples` lists them"))?;
             print!("{text}");
             Ok(())
         }
@@ -170,7 +187,8 @@ fn run(cli: Cli) -> Result<(), String> {
             let stdout = std::io::stdout();
             let mut out = BufWriter::new(stdout.lock());
             if format == Format::Summary {
-                let summary = stream::fly(&sim, None, max_rows, |_| Ok(())).map_err(|e| format!("flight failed: {e}"))?;
+                let summary =
+                    stream::fly(&sim, None, max_rows, |_| Ok(())).map_err(|e| format!("flight failed: {e}"))?;
                 let text = serde_json::to_string_pretty(&summary).expect("numbers serialize");
                 writeln!(out, "{text}").map_err(|e| e.to_string())?;
             } else {

@@ -44,7 +44,9 @@ pub fn parse_body<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, Requ
         let msg = inner.to_string();
         let reason = msg.rsplit_once(" at line ").map_or(msg.as_str(), |x| x.0).to_string();
         match inner.classify() {
-            serde_json::error::Category::Data => RequestError::Invalid(err(if path == "." { String::new() } else { path }, reason)),
+            serde_json::error::Category::Data => {
+                RequestError::Invalid(err(if path == "." { String::new() } else { path }, reason))
+            }
             _ => RequestError::Malformed { line: inner.line(), column: inner.column(), reason },
         }
     };
@@ -140,7 +142,10 @@ impl FlightOutput {
         if let Some(fields) = &self.fields {
             for (i, f) in fields.iter().enumerate() {
                 if !ROW_FIELDS.contains(&f.as_str()) {
-                    return Err(err(format!("{path}.fields[{i}]"), format!("no row field {f:?}; the fields are {}", ROW_FIELDS.join(", "))));
+                    return Err(err(
+                        format!("{path}.fields[{i}]"),
+                        format!("no row field {f:?}; the fields are {}", ROW_FIELDS.join(", ")),
+                    ));
                 }
             }
         }
@@ -208,11 +213,22 @@ pub fn set_pointer(doc: &mut Value, pointer: &str, value: Value) -> Result<(), S
 }
 
 /// The flight a request names: `flight`, or `example` with `overrides` applied.
-pub fn resolve_flight(flight: Option<&Flight>, example: Option<&str>, overrides: &BTreeMap<String, Value>) -> Result<Flight, FieldError> {
+pub fn resolve_flight(
+    flight: Option<&Flight>,
+    example: Option<&str>,
+    overrides: &BTreeMap<String, Value>,
+) -> Result<Flight, FieldError> {
     let base = match (flight, example) {
         (Some(f), None) => f.clone(),
-        (None, Some(name)) => examples::flight(name)
-            .ok_or_else(|| err("example", format!("no example named {name:?}; the examples are {}", examples::names().collect::<Vec<_>>().join(", "))))?,
+        (None, Some(name)) => examples::flight(name).ok_or_else(|| {
+            err(
+                "example",
+                format!(
+                    "no example named {name:?}; the examples are {}",
+                    examples::names().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?,
         (Some(_), Some(_)) => return Err(err("example", "give either flight or example, not both")),
         (None, None) => return Err(err("flight", "give a flight or the name of an example")),
     };
@@ -240,8 +256,13 @@ pub fn build_flight(flight: &Flight, limits: &FlightLimits) -> Result<Simulation
 }
 
 /// `build_flight` with `default_tolerance` where the flight's settings give none.
-pub fn build_flight_with_tolerance(flight: &Flight, limits: &FlightLimits, default_tolerance: f64) -> Result<Simulation, FieldError> {
-    let mut sim = flight.build_with_tolerance(default_tolerance).map_err(|e| err(format!("flight.{}", e.path), e.reason))?;
+pub fn build_flight_with_tolerance(
+    flight: &Flight,
+    limits: &FlightLimits,
+    default_tolerance: f64,
+) -> Result<Simulation, FieldError> {
+    let mut sim =
+        flight.build_with_tolerance(default_tolerance).map_err(|e| err(format!("flight.{}", e.path), e.reason))?;
     limits.apply(&mut sim);
     Ok(sim)
 }
@@ -252,7 +273,12 @@ impl FlightRequest {
         self.output.check("output")?;
         let flight = resolve_flight(self.flight.as_ref(), self.example.as_deref(), &self.overrides)?;
         let sim = build_flight(&flight, limits)?;
-        Ok(CheckedFlight { sim, rows_every_s: self.output.rows(), fields: self.output.fields.clone(), max_rows: limits.max_rows })
+        Ok(CheckedFlight {
+            sim,
+            rows_every_s: self.output.rows(),
+            fields: self.output.fields.clone(),
+            max_rows: limits.max_rows,
+        })
     }
 }
 

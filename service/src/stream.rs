@@ -101,12 +101,20 @@ pub struct ErrorLine<'a> {
 pub fn event_line(e: &Event, site_h_m: f64) -> String {
     let detail = match &e.kind {
         EventKind::Burnout { motor } => Some(serde_json::json!({ "motor": motor })),
-        EventKind::ParachuteTrigger { index } | EventKind::ParachuteOpen { index } => Some(serde_json::json!({ "parachute": index })),
+        EventKind::ParachuteTrigger { index } | EventKind::ParachuteOpen { index } => {
+            Some(serde_json::json!({ "parachute": index }))
+        }
         EventKind::User { name } => Some(serde_json::json!({ "name": name })),
         _ => None,
     };
-    serde_json::to_string(&EventLine { r#type: "event", event: e.kind.name(), detail, sample: sample_out(&e.sample, site_h_m), _p: Default::default() })
-        .expect("numbers serialize")
+    serde_json::to_string(&EventLine {
+        r#type: "event",
+        event: e.kind.name(),
+        detail,
+        sample: sample_out(&e.sample, site_h_m),
+        _p: Default::default(),
+    })
+    .expect("numbers serialize")
 }
 
 /// Encodes one row.
@@ -169,7 +177,12 @@ pub fn fly<F: FnMut(String) -> Result<(), String>>(
 }
 
 /// Flies `sim` writing the whole NDJSON stream, summary last, to `out`.
-pub fn fly_ndjson<W: Write>(sim: &Simulation, rows_every_s: Option<f64>, max_rows: u64, out: &mut W) -> Result<Summary, SimError> {
+pub fn fly_ndjson<W: Write>(
+    sim: &Simulation,
+    rows_every_s: Option<f64>,
+    max_rows: u64,
+    out: &mut W,
+) -> Result<Summary, SimError> {
     let summary = fly(sim, rows_every_s, max_rows, |line| {
         out.write_all(line.as_bytes()).and_then(|_| out.write_all(b"\n")).map_err(|e| format!("output: {e}"))
     })?;

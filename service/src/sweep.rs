@@ -214,7 +214,8 @@ impl Perturbation {
             return Ok(Dist::Normal { mean: finite(&format!("{path}.normal.mean"), n.mean)?, std });
         }
         if let Some(u) = &self.uniform {
-            let (low, high) = (finite(&format!("{path}.uniform.low"), u.low)?, finite(&format!("{path}.uniform.high"), u.high)?);
+            let (low, high) =
+                (finite(&format!("{path}.uniform.low"), u.low)?, finite(&format!("{path}.uniform.high"), u.high)?);
             if high < low {
                 return Err(err(format!("{path}.uniform.high"), "must be >= low"));
             }
@@ -222,7 +223,11 @@ impl Perturbation {
         }
         if let Some(t) = &self.triangular {
             let p = format!("{path}.triangular");
-            let (low, mode, high) = (finite(&format!("{p}.low"), t.low)?, finite(&format!("{p}.mode"), t.mode)?, finite(&format!("{p}.high"), t.high)?);
+            let (low, mode, high) = (
+                finite(&format!("{p}.low"), t.low)?,
+                finite(&format!("{p}.mode"), t.mode)?,
+                finite(&format!("{p}.high"), t.high)?,
+            );
             if !(low <= mode && mode <= high) {
                 return Err(err(format!("{p}.mode"), "must be within [low, high]"));
             }
@@ -275,7 +280,15 @@ impl SweepRequest {
             }
             params.push(Param { key: key.clone(), target, dist: p.dist(&path)?, scale: p.scale });
         }
-        Ok(SweepPlan { base_doc, base, params, runs: self.runs, seed: self.seed, progress_every: self.output.progress_every, limits: limits.flight })
+        Ok(SweepPlan {
+            base_doc,
+            base,
+            params,
+            runs: self.runs,
+            seed: self.seed,
+            progress_every: self.output.progress_every,
+            limits: limits.flight,
+        })
     }
 }
 
@@ -481,7 +494,8 @@ pub fn run_line(r: &RunOutcome) -> String {
         Ok(s) => (Some(s), None),
         Err(e) => (None, Some(e)),
     };
-    serde_json::to_string(&RunLine { r#type: "run", index: r.index, sampled: &r.sampled, summary, error }).expect("numbers serialize")
+    serde_json::to_string(&RunLine { r#type: "run", index: r.index, sampled: &r.sampled, summary, error })
+        .expect("numbers serialize")
 }
 
 /// A progress line.
@@ -515,8 +529,17 @@ pub struct Stats {
     pub percentiles: BTreeMap<String, Option<f64>>,
 }
 
-const PERCENTILES: &[(&str, f64)] =
-    &[("p01", 0.01), ("p05", 0.05), ("p10", 0.10), ("p25", 0.25), ("p50", 0.50), ("p75", 0.75), ("p90", 0.90), ("p95", 0.95), ("p99", 0.99)];
+const PERCENTILES: &[(&str, f64)] = &[
+    ("p01", 0.01),
+    ("p05", 0.05),
+    ("p10", 0.10),
+    ("p25", 0.25),
+    ("p50", 0.50),
+    ("p75", 0.75),
+    ("p90", 0.90),
+    ("p95", 0.95),
+    ("p99", 0.99),
+];
 
 /// Mean, standard deviation and percentiles; sums in the order given.
 pub fn stats(xs: &[f64]) -> Stats {
@@ -705,7 +728,13 @@ impl Aggregator {
             failed: Failed { total: self.failed_total, by_cause: self.failed.clone() },
             terminations: self.terminations.clone(),
             apogee_agl_m: stats(&self.apogee),
-            landing: Landing { count: n as u64, east_m: stats(&self.east), north_m: stats(&self.north), covariance_m2: covariance, ellipses },
+            landing: Landing {
+                count: n as u64,
+                east_m: stats(&self.east),
+                north_m: stats(&self.north),
+                covariance_m2: covariance,
+                ellipses,
+            },
             tolerance: None,
         }
     }

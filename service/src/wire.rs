@@ -573,7 +573,13 @@ fn steps() -> u64 {
 
 impl Default for SettingsSpec {
     fn default() -> Self {
-        Self { integrator: IntegratorSpec::DormandPrince, tolerance: None, rk4_step_s: rk4_step(), time_cap_s: cap(), max_steps: steps() }
+        Self {
+            integrator: IntegratorSpec::DormandPrince,
+            tolerance: None,
+            rk4_step_s: rk4_step(),
+            time_cap_s: cap(),
+            max_steps: steps(),
+        }
     }
 }
 
@@ -656,11 +662,20 @@ impl ComponentSpec {
                     NoseShapeSpec::ParabolicSeries { k } => rocket::NoseShape::Parabolic { k: *k },
                     NoseShapeSpec::PowerSeries { n } => rocket::NoseShape::PowerSeries { n: *n },
                 };
-                (*station_m, C::NoseCone(rocket::NoseCone { shape, length_m: *length_m, base_radius_m: *base_radius_m, mass: pm(mass)? }))
+                (
+                    *station_m,
+                    C::NoseCone(rocket::NoseCone {
+                        shape,
+                        length_m: *length_m,
+                        base_radius_m: *base_radius_m,
+                        mass: pm(mass)?,
+                    }),
+                )
             }
-            ComponentSpec::BodyTube { station_m, length_m, radius_m, mass } => {
-                (*station_m, C::BodyTube(rocket::BodyTube { length_m: *length_m, radius_m: *radius_m, mass: pm(mass)? }))
-            }
+            ComponentSpec::BodyTube { station_m, length_m, radius_m, mass } => (
+                *station_m,
+                C::BodyTube(rocket::BodyTube { length_m: *length_m, radius_m: *radius_m, mass: pm(mass)? }),
+            ),
             ComponentSpec::Transition { station_m, length_m, fore_radius_m, aft_radius_m, mass } => (
                 *station_m,
                 C::Transition(rocket::Transition {
@@ -697,13 +712,16 @@ impl ComponentSpec {
                     mass: pm(mass)?,
                 }),
             ),
-            ComponentSpec::RailButton { station_m, outer_diameter_m, mass_kg } => {
-                (*station_m, C::RailButton(rocket::RailButton { outer_diameter_m: *outer_diameter_m, mass_kg: *mass_kg }))
-            }
+            ComponentSpec::RailButton { station_m, outer_diameter_m, mass_kg } => (
+                *station_m,
+                C::RailButton(rocket::RailButton { outer_diameter_m: *outer_diameter_m, mass_kg: *mass_kg }),
+            ),
             ComponentSpec::LaunchLug { station_m, length_m, mass_kg } => {
                 (*station_m, C::LaunchLug(rocket::LaunchLug { length_m: *length_m, mass_kg: *mass_kg }))
             }
-            ComponentSpec::PointMass { station_m, mass_kg } => (*station_m, C::PointMass(rocket::PointMass { mass_kg: *mass_kg })),
+            ComponentSpec::PointMass { station_m, mass_kg } => {
+                (*station_m, C::PointMass(rocket::PointMass { mass_kg: *mass_kg }))
+            }
         };
         Ok(Placed { station_m, component })
     }
@@ -721,7 +739,9 @@ fn rocket_err(e: rocket::RocketError) -> FieldError {
 fn motor_err(prefix: &str, e: motor::MotorError) -> FieldError {
     match e {
         motor::MotorError::Invalid { field, reason } => err(format!("{prefix}.{field}"), reason),
-        motor::MotorError::Eng { line, reason } => err(format!("{prefix}.thrust.eng.text"), format!("line {line}: {reason}")),
+        motor::MotorError::Eng { line, reason } => {
+            err(format!("{prefix}.thrust.eng.text"), format!("line {line}: {reason}"))
+        }
         #[allow(unreachable_patterns)]
         other => err(prefix, other.to_string()),
     }
@@ -735,7 +755,7 @@ pub fn parse_csv_curve(text: &str) -> Result<Vec<(f64, f64)>, String> {
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let mut it = line.split(|c| c == ',' || c == ';' || c == '\t').map(str::trim);
+        let mut it = line.split([',', ';', '\t']).map(str::trim);
         let (a, b) = (it.next().unwrap_or(""), it.next().unwrap_or(""));
         match (a.parse::<f64>(), b.parse::<f64>()) {
             (Ok(t), Ok(f)) => pts.push((t, f)),
@@ -768,11 +788,17 @@ impl MotorSpec {
             ThrustSpec::Eng { text, designation } => {
                 // The file's bytes are ISO-8859-1; JSON carried them as characters, so each
                 // character below U+0100 is its byte again.
-                let bytes: Vec<u8> = text.chars().map(|c| if (c as u32) < 0x100 { c as u32 as u8 } else { b'?' }).collect();
+                let bytes: Vec<u8> =
+                    text.chars().map(|c| if (c as u32) < 0x100 { c as u32 as u8 } else { b'?' }).collect();
                 let motors = motor::parse_eng(&bytes).map_err(|e| motor_err(path, e))?;
                 let m = match designation {
-                    Some(d) => motors.into_iter().find(|m| &m.designation == d).ok_or_else(|| err(p("thrust.eng.designation"), "no motor of that designation in the file"))?,
-                    None => motors.into_iter().next().ok_or_else(|| err(p("thrust.eng.text"), "no motor in the file"))?,
+                    Some(d) => motors
+                        .into_iter()
+                        .find(|m| &m.designation == d)
+                        .ok_or_else(|| err(p("thrust.eng.designation"), "no motor of that designation in the file"))?,
+                    None => {
+                        motors.into_iter().next().ok_or_else(|| err(p("thrust.eng.text"), "no motor in the file"))?
+                    }
                 };
                 eng_dims = Some((m.diameter_m, m.length_m, m.propellant_mass_kg, m.total_mass_kg));
                 m.curve.knots_s().iter().copied().zip(m.curve.thrusts_n().iter().copied()).collect()
@@ -818,7 +844,9 @@ impl MotorSpec {
             None => return Err(need_size("dry_cg_m")),
         };
         let dry_inertia = match self.dry_inertia_kg_m2 {
-            Some([t, a]) => (non_negative(&p("dry_inertia_kg_m2[0]"), t)?, non_negative(&p("dry_inertia_kg_m2[1]"), a)?),
+            Some([t, a]) => {
+                (non_negative(&p("dry_inertia_kg_m2[0]"), t)?, non_negative(&p("dry_inertia_kg_m2[1]"), a)?)
+            }
             None if length.is_finite() && diameter.is_finite() => {
                 // A solid cylinder of the motor's size (Lumped: the same convention as the propellant).
                 let r = 0.5 * diameter;
@@ -842,7 +870,11 @@ impl MotorSpec {
                 }
                 Propellant::Lumped {
                     mass_kg: prop_mass,
-                    cg_m: self.propellant_cg_m.map(|c| finite(&p("propellant_cg_m"), c)).transpose()?.unwrap_or(0.5 * length),
+                    cg_m: self
+                        .propellant_cg_m
+                        .map(|c| finite(&p("propellant_cg_m"), c))
+                        .transpose()?
+                        .unwrap_or(0.5 * length),
                     length_m: length,
                     radius_m: 0.5 * diameter,
                 }
@@ -855,7 +887,10 @@ impl MotorSpec {
             dry_cg_m: dry_cg,
             dry_inertia_kgm2: dry_inertia,
             nozzle_exit_radius_m: non_negative(&p("nozzle_exit_radius_m"), self.nozzle_exit_radius_m)?,
-            reference_pressure_pa: self.reference_pressure_pa.map(|v| positive(&p("reference_pressure_pa"), v)).transpose()?,
+            reference_pressure_pa: self
+                .reference_pressure_pa
+                .map(|v| positive(&p("reference_pressure_pa"), v))
+                .transpose()?,
         };
         motor.validate().map_err(|e| motor_err(path, e))?;
         Ok(MotorMount {
@@ -883,7 +918,12 @@ impl Flight {
     pub fn build_with_tolerance(&self, default_tolerance: f64) -> Result<Simulation, FieldError> {
         // The airframe.
         let r = &self.rocket;
-        let placed = r.components.iter().enumerate().map(|(i, c)| c.to_engine(&format!("rocket.components[{i}]"))).collect::<Result<Vec<_>, _>>()?;
+        let placed = r
+            .components
+            .iter()
+            .enumerate()
+            .map(|(i, c)| c.to_engine(&format!("rocket.components[{i}]")))
+            .collect::<Result<Vec<_>, _>>()?;
         let mass_override = match &r.mass_override {
             None => None,
             Some(o) => {
@@ -920,8 +960,14 @@ impl Flight {
             roll,
             max_mach: rocket::LIFT_TABLE_MAX_MACH,
         };
-        let motors = self.motors.iter().enumerate().map(|(k, m)| m.to_engine(&format!("motors[{k}]"))).collect::<Result<Vec<_>, _>>()?;
-        let guides = airframe.guides().into_iter().map(|(f, a)| Guide { fore_station_m: f, aft_station_m: a }).collect();
+        let motors = self
+            .motors
+            .iter()
+            .enumerate()
+            .map(|(k, m)| m.to_engine(&format!("motors[{k}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let guides =
+            airframe.guides().into_iter().map(|(f, a)| Guide { fore_station_m: f, aft_station_m: a }).collect();
         let vehicle = Vehicle {
             airframe: airframe.mass_properties(),
             motors,
@@ -947,22 +993,31 @@ impl Flight {
         let elev = match (e.elevation_m, e.ellipsoidal_height_m) {
             (Some(asl), None) => finite("environment.elevation_m", asl)?,
             (None, Some(h)) => finite("environment.ellipsoidal_height_m", h)? - n,
-            (Some(_), Some(_)) => return Err(err("environment.ellipsoidal_height_m", "give either elevation_m or ellipsoidal_height_m, not both")),
+            (Some(_), Some(_)) => {
+                return Err(err(
+                    "environment.ellipsoidal_height_m",
+                    "give either elevation_m or ellipsoidal_height_m, not both",
+                ))
+            }
             (None, None) => return Err(err("environment.elevation_m", "required (or ellipsoidal_height_m)")),
         };
         let model = match (&e.gravity, e.earth_rotation) {
             (GravitySpec::Normal, rotating) => EarthModel::Wgs84 { rotating },
-            (GravitySpec::Constant(g), false) => EarthModel::Flat { g_m_s2: positive("environment.gravity.constant_m_s2", *g)? },
-            (GravitySpec::Constant(g), true) => {
-                EarthModel::Wgs84ConstantGravity { g_m_s2: positive("environment.gravity.constant_m_s2", *g)?, rotating: true }
+            (GravitySpec::Constant(g), false) => {
+                EarthModel::Flat { g_m_s2: positive("environment.gravity.constant_m_s2", *g)? }
             }
+            (GravitySpec::Constant(g), true) => EarthModel::Wgs84ConstantGravity {
+                g_m_s2: positive("environment.gravity.constant_m_s2", *g)?,
+                rotating: true,
+            },
         };
         let site = Geodetic { lat_rad: lat.to_radians(), lon_rad: lon.to_radians(), h_m: elev + n };
         let earth = Earth::new(site, n, model).map_err(|e| err("environment", e.to_string()))?;
         let atmosphere = match &e.atmosphere {
             AtmosphereSpec::Isa => Atmosphere::Isa1976,
             AtmosphereSpec::Table { height_m, pressure_pa, temperature_k } => Atmosphere::Table(
-                AtmosphereTable::new(height_m.clone(), pressure_pa.clone(), temperature_k.clone()).map_err(|e| err("environment.atmosphere.table", e.to_string()))?,
+                AtmosphereTable::new(height_m.clone(), pressure_pa.clone(), temperature_k.clone())
+                    .map_err(|e| err("environment.atmosphere.table", e.to_string()))?,
             ),
         };
         let wind = match &e.wind {
@@ -972,7 +1027,8 @@ impl Flight {
                 0.0,
             )),
             WindSpec::Table { height_m, east_m_s, north_m_s } => Wind::Table(
-                WindTable::new(height_m.clone(), east_m_s.clone(), north_m_s.clone()).map_err(|e| err("environment.wind.table", e.to_string()))?,
+                WindTable::new(height_m.clone(), east_m_s.clone(), north_m_s.clone())
+                    .map_err(|e| err("environment.wind.table", e.to_string()))?,
             ),
         };
         // Check the air at the pad now, so a table that misses the site is a 422, not a flight error.
@@ -997,7 +1053,9 @@ impl Flight {
             let p = format!("parachutes[{i}]");
             let trigger = match &c.trigger {
                 TriggerSpec::Apogee => Trigger::Apogee,
-                TriggerSpec::HeightM(h) => Trigger::HeightOnDescent(non_negative(&format!("{p}.trigger.height_m"), *h)?),
+                TriggerSpec::HeightM(h) => {
+                    Trigger::HeightOnDescent(non_negative(&format!("{p}.trigger.height_m"), *h)?)
+                }
                 TriggerSpec::TimeS(t) => Trigger::Time(non_negative(&format!("{p}.trigger.time_s"), *t)?),
                 TriggerSpec::AfterEvent { event, delay_s } => Trigger::AfterEvent {
                     event: event.clone(),
@@ -1007,7 +1065,10 @@ impl Flight {
                     if *index >= self.parachutes.len() || *index == i {
                         return Err(err(format!("{p}.trigger.after_parachute.index"), "must name another parachute"));
                     }
-                    Trigger::AfterParachute { index: *index, delay_s: non_negative(&format!("{p}.trigger.after_parachute.delay_s"), *delay_s)? }
+                    Trigger::AfterParachute {
+                        index: *index,
+                        delay_s: non_negative(&format!("{p}.trigger.after_parachute.delay_s"), *delay_s)?,
+                    }
                 }
             };
             parachutes.push(Parachute {

@@ -16,14 +16,29 @@ fn fly_an_example_prints_events_rows_and_a_summary_last() {
     let types: Vec<&str> = lines.iter().map(|l| l["type"].as_str().unwrap()).collect();
     assert_eq!(*types.last().unwrap(), "summary");
     assert_eq!(types.iter().filter(|t| **t == "summary").count(), 1);
-    let events: Vec<&str> = lines.iter().filter(|l| l["type"] == "event").map(|l| l["event"].as_str().unwrap()).collect();
+    let events: Vec<&str> =
+        lines.iter().filter(|l| l["type"] == "event").map(|l| l["event"].as_str().unwrap()).collect();
     assert_eq!(events.first(), Some(&"liftoff"));
     assert_eq!(events.last(), Some(&"ground_hit"));
     let summary = lines.last().unwrap();
     for key in [
-        "termination", "apogee_agl_m", "apogee_time_s", "apogee_east_m", "apogee_north_m", "max_speed_m_s", "max_mach",
-        "max_accel_m_s2", "max_accel_powered_m_s2", "rail_exit_time_s", "rail_exit_speed_m_s", "burnout_time_s",
-        "impact_time_s", "impact_speed_m_s", "landing_east_m", "landing_north_m", "static_margin_cal",
+        "termination",
+        "apogee_agl_m",
+        "apogee_time_s",
+        "apogee_east_m",
+        "apogee_north_m",
+        "max_speed_m_s",
+        "max_mach",
+        "max_accel_m_s2",
+        "max_accel_powered_m_s2",
+        "rail_exit_time_s",
+        "rail_exit_speed_m_s",
+        "burnout_time_s",
+        "impact_time_s",
+        "impact_speed_m_s",
+        "landing_east_m",
+        "landing_north_m",
+        "static_margin_cal",
     ] {
         assert!(!summary[key].is_null(), "summary lacks {key}");
     }

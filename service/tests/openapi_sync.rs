@@ -16,7 +16,8 @@ fn regress_openapi_yaml_is_in_sync() {
     if std::env::var_os("HPR_UPDATE_OPENAPI").is_some_and(|v| v == "1") {
         std::fs::write(path(), &generated).unwrap();
     }
-    let committed = std::fs::read_to_string(path()).unwrap_or_else(|e| panic!("{}: {e}; run with HPR_UPDATE_OPENAPI=1 to write it", path().display()));
+    let committed = std::fs::read_to_string(path())
+        .unwrap_or_else(|e| panic!("{}: {e}; run with HPR_UPDATE_OPENAPI=1 to write it", path().display()));
     assert!(committed == generated, "api/openapi.yaml differs from the code's document: run `HPR_UPDATE_OPENAPI=1 cargo test -p hpr-service --test openapi_sync`");
 }
 

@@ -51,7 +51,10 @@ async fn regress_flight_stream_equals_cli_bytes() {
         assert_eq!(r.headers()[header::CONTENT_TYPE], "application/x-ndjson");
         assert!(r.headers().contains_key("x-request-id"));
         let http = text(r).await;
-        let cli = std::process::Command::new(env!("CARGO_BIN_EXE_hpr")).args(["fly", "--example", example, "--rows-every", rows]).output().unwrap();
+        let cli = std::process::Command::new(env!("CARGO_BIN_EXE_hpr"))
+            .args(["fly", "--example", example, "--rows-every", rows])
+            .output()
+            .unwrap();
         assert!(cli.status.success());
         assert_eq!(http.as_bytes(), &cli.stdout[..], "example {example}, rows every {rows} s");
         assert!(http.lines().last().unwrap().starts_with(r#"{"type":"summary""#));
@@ -62,14 +65,30 @@ async fn regress_flight_stream_equals_cli_bytes() {
 #[tokio::test]
 async fn regress_flight_defaults_and_fields() {
     let s = state(small());
-    let r = call(&s, post("/flights", json!({"example": "hpr54-j", "output": {"rows_every_s": 1.0, "fields": ["t_s", "up_m"]}}).to_string())).await;
+    let r = call(
+        &s,
+        post(
+            "/flights",
+            json!({"example": "hpr54-j", "output": {"rows_every_s": 1.0, "fields": ["t_s", "up_m"]}}).to_string(),
+        ),
+    )
+    .await;
     let body = text(r).await;
     let row = body.lines().find(|l| l.starts_with(r#"{"type":"row""#)).unwrap();
-    let keys: Vec<String> = serde_json::from_str::<serde_json::Map<String, Value>>(row).unwrap().keys().cloned().collect();
+    let keys: Vec<String> =
+        serde_json::from_str::<serde_json::Map<String, Value>>(row).unwrap().keys().cloned().collect();
     assert_eq!(keys.len(), 3, "{row}");
-    let r = call(&s, post("/flights", json!({"example": "hpr54-j", "overrides": {"/settings/time_cap_s": 1.0}}).to_string())).await;
+    let r = call(
+        &s,
+        post("/flights", json!({"example": "hpr54-j", "overrides": {"/settings/time_cap_s": 1.0}}).to_string()),
+    )
+    .await;
     let body = text(r).await;
-    let rows: Vec<f64> = body.lines().filter(|l| l.starts_with(r#"{"type":"row""#)).map(|l| serde_json::from_str::<Value>(l).unwrap()["t_s"].as_f64().unwrap()).collect();
+    let rows: Vec<f64> = body
+        .lines()
+        .filter(|l| l.starts_with(r#"{"type":"row""#))
+        .map(|l| serde_json::from_str::<Value>(l).unwrap()["t_s"].as_f64().unwrap())
+        .collect();
     // 0 to 1 s every 0.1 s: 11 rows, 0.1 apart to rounding.
     assert_eq!(rows.len(), 11, "{rows:?}");
     assert!((rows[1] - 0.1).abs() < 1e-12);
@@ -101,7 +120,11 @@ async fn regress_flight_errors_name_the_path() {
     // A whole flight with a wrong value deep inside.
     let mut flight: Value = serde_json::from_str(hpr_service::examples::text("hpr54-j").unwrap()).unwrap();
     flight["rocket"]["components"][5]["span_m"] = json!(-0.07);
-    let v = error_of(call(&s, post("/flights", json!({"flight": flight}).to_string())).await, StatusCode::UNPROCESSABLE_ENTITY).await;
+    let v = error_of(
+        call(&s, post("/flights", json!({"flight": flight}).to_string())).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+    )
+    .await;
     assert!(v["error"]["path"].as_str().unwrap().starts_with("flight.rocket.components[5]"), "{v}");
 }
 
@@ -120,7 +143,9 @@ async fn regress_body_limit_is_413() {
 #[tokio::test]
 async fn regress_busy_is_503_with_retry_after() {
     let s = state(Settings { max_flights: 0, max_sweeps: 0, retry_after_s: 3, ..small() });
-    for (path, body) in [("/flights", json!({"example": "hpr54-j"})), ("/sweeps", json!({"example": "hpr54-j", "runs": 2, "seed": 1}))] {
+    for (path, body) in
+        [("/flights", json!({"example": "hpr54-j"})), ("/sweeps", json!({"example": "hpr54-j", "runs": 2, "seed": 1}))]
+    {
         let r = call(&s, post(path, body.to_string())).await;
         assert_eq!(r.headers()[header::RETRY_AFTER], "3");
         let v = error_of(r, StatusCode::SERVICE_UNAVAILABLE).await;
@@ -163,11 +188,26 @@ async fn regress_sweep_errors_name_the_path() {
     let cases = [
         (json!({"example": "hpr54-j", "runs": 11, "seed": 1}), "runs"),
         (json!({"example": "hpr54-j", "runs": 0, "seed": 1}), "runs"),
-        (json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/rocket/components/2/kind": {"normal": {"std": 1}}}}), "dispersion./rocket/components/2/kind"),
-        (json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"colour": {"normal": {"std": 1}}}}), "dispersion.colour"),
-        (json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"normal": {"std": 1}, "uniform": {"low": 0, "high": 1}}}}), "dispersion./launch/heading_deg"),
-        (json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"normal": {"std": -1}}}}), "dispersion./launch/heading_deg.normal.std"),
-        (json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"choices": []}}}), "dispersion./launch/heading_deg.choices"),
+        (
+            json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/rocket/components/2/kind": {"normal": {"std": 1}}}}),
+            "dispersion./rocket/components/2/kind",
+        ),
+        (
+            json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"colour": {"normal": {"std": 1}}}}),
+            "dispersion.colour",
+        ),
+        (
+            json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"normal": {"std": 1}, "uniform": {"low": 0, "high": 1}}}}),
+            "dispersion./launch/heading_deg",
+        ),
+        (
+            json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"normal": {"std": -1}}}}),
+            "dispersion./launch/heading_deg.normal.std",
+        ),
+        (
+            json!({"example": "hpr54-j", "runs": 2, "seed": 1, "dispersion": {"/launch/heading_deg": {"choices": []}}}),
+            "dispersion./launch/heading_deg.choices",
+        ),
         (json!({"example": "hpr54-j", "runs": 2, "seed": -1}), "seed"),
     ];
     for (body, path) in cases {
@@ -197,7 +237,9 @@ async fn regress_get_routes() {
     let r = call(&s, get("/metrics")).await;
     assert!(r.headers()[header::CONTENT_TYPE].to_str().unwrap().starts_with("text/plain"));
     let m = text(r).await;
-    for name in ["hpr_flights_total", "hpr_flight_duration_seconds_bucket", "hpr_sweeps_active", "hpr_requests_rejected_total"] {
+    for name in
+        ["hpr_flights_total", "hpr_flight_duration_seconds_bucket", "hpr_sweeps_active", "hpr_requests_rejected_total"]
+    {
         assert!(m.contains(name), "{name} missing from {m}");
     }
     let doc: Value = serde_json::from_str(&text(call(&s, get("/openapi.json")).await).await).unwrap();
@@ -209,7 +251,11 @@ async fn regress_get_routes() {
     // Shutting down: not ready, and new work refused.
     s.shutdown_token().cancel();
     error_of(call(&s, get("/readyz")).await, StatusCode::SERVICE_UNAVAILABLE).await;
-    let v = error_of(call(&s, post("/flights", json!({"example": "hpr54-j"}).to_string())).await, StatusCode::SERVICE_UNAVAILABLE).await;
+    let v = error_of(
+        call(&s, post("/flights", json!({"example": "hpr54-j"}).to_string())).await,
+        StatusCode::SERVICE_UNAVAILABLE,
+    )
+    .await;
     assert_eq!(v["error"]["code"], "shutting_down");
 }
 

@@ -25,7 +25,10 @@ async fn start(settings: Settings) -> (SocketAddr, AppState) {
 /// comes; returns the status code and the reader positioned at the body.
 async fn post(addr: SocketAddr, path: &str, body: &str) -> (u16, BufReader<TcpStream>) {
     let mut s = TcpStream::connect(addr).await.unwrap();
-    let req = format!("POST {path} HTTP/1.0\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}", body.len());
+    let req = format!(
+        "POST {path} HTTP/1.0\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    );
     s.write_all(req.as_bytes()).await.unwrap();
     let mut r = BufReader::new(s);
     let mut status = String::new();
@@ -62,13 +65,18 @@ fn sweep_body(runs: u64) -> String {
 /// before the client has read most of it. Then every line arrives, in order, aggregate last.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn regress_socket_stream_arrives_line_by_line() {
-    let (addr, state) = start(Settings { worker_threads: 1, sweep_batch: 1, channel_capacity: 2, ..Settings::default() }).await;
+    let (addr, state) =
+        start(Settings { worker_threads: 1, sweep_batch: 1, channel_capacity: 2, ..Settings::default() }).await;
     let runs = 12;
     let (code, mut r) = post(addr, "/sweeps", &sweep_body(runs)).await;
     assert_eq!(code, 200);
     let first = line(&mut r).await.unwrap();
     assert_eq!(first["type"], "run");
-    assert_eq!(state.0.metrics.sweeps_active.load(std::sync::atomic::Ordering::Relaxed), 1, "the sweep is still running");
+    assert_eq!(
+        state.0.metrics.sweeps_active.load(std::sync::atomic::Ordering::Relaxed),
+        1,
+        "the sweep is still running"
+    );
     let mut lines = vec![first];
     while let Some(l) = line(&mut r).await {
         lines.push(l);

@@ -27,7 +27,8 @@ fn body() -> String {
 async fn sweep(threads: usize, batch: u64) -> Vec<u8> {
     let state = AppState::new(Settings { worker_threads: threads, sweep_batch: batch, ..Settings::default() }).unwrap();
     assert_eq!(state.pool_threads(), threads);
-    let req = Request::post("/sweeps").header(header::CONTENT_TYPE, "application/json").body(Body::from(body())).unwrap();
+    let req =
+        Request::post("/sweeps").header(header::CONTENT_TYPE, "application/json").body(Body::from(body())).unwrap();
     let r = app(state).oneshot(req).await.unwrap();
     assert_eq!(r.status(), StatusCode::OK);
     to_bytes(r.into_body(), 64 << 20).await.unwrap().to_vec()
@@ -49,7 +50,11 @@ async fn regress_sweep_bytes_independent_of_threads_and_batches() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("sweep.json");
     std::fs::write(&file, body()).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hpr")).args(["sweep", "--threads", "2", "--batch", "5"]).arg(&file).output().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hpr"))
+        .args(["sweep", "--threads", "2", "--batch", "5"])
+        .arg(&file)
+        .output()
+        .unwrap();
     std::fs::remove_dir_all(&dir).ok();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.stdout == one, "hpr sweep differs from POST /sweeps");

@@ -57,7 +57,8 @@ fn regress_sweep_default_tolerance_and_an_explicit_one() {
     let at_flight = fly(FLIGHT_TOLERANCE);
     assert_ne!(at_sweep, at_flight);
 
-    let (runs, agg) = sweep(json!({"example": "hpr98-l", "runs": 1, "seed": 1, "overrides": {"/settings/tolerance": 1e-8}}));
+    let (runs, agg) =
+        sweep(json!({"example": "hpr98-l", "runs": 1, "seed": 1, "overrides": {"/settings/tolerance": 1e-8}}));
     assert_eq!(agg["tolerance"], json!(1e-8));
     assert_eq!(runs[0], at_flight);
 }
@@ -81,10 +82,15 @@ fn val_sweep_tolerance_error_far_below_the_statistical_error() {
     for (a, b) in loose.iter().zip(&tight) {
         let f = |v: &Value, k: &str| v[k].as_f64().unwrap();
         worst_apogee = worst_apogee.max((f(a, "apogee_agl_m") - f(b, "apogee_agl_m")).abs());
-        worst_landing = worst_landing.max((f(a, "landing_east_m") - f(b, "landing_east_m")).hypot(f(a, "landing_north_m") - f(b, "landing_north_m")));
+        worst_landing = worst_landing.max(
+            (f(a, "landing_east_m") - f(b, "landing_east_m")).hypot(f(a, "landing_north_m") - f(b, "landing_north_m")),
+        );
     }
     println!("σ {sigma:.2} m, bound {bound:.4} m; largest differences: apogee {worst_apogee:.2e} m, landing {worst_landing:.2e} m");
-    assert!(worst_apogee < bound && worst_landing < bound, "apogee {worst_apogee:e} m, landing {worst_landing:e} m against {bound:e} m");
+    assert!(
+        worst_apogee < bound && worst_landing < bound,
+        "apogee {worst_apogee:e} m, landing {worst_landing:e} m against {bound:e} m"
+    );
     let mean = |v: &Value| v["apogee_agl_m"]["mean"].as_f64().unwrap();
     assert!((mean(&agg) - mean(&agg_tight)).abs() < bound);
 }

@@ -65,7 +65,8 @@ fn motors_from_eng_text_and_csv() {
     let eng = b"; hpr test motor \xb0 made up\r\nT400 54 400 0-6-10 0.480 0.900 HPR\r\n0.02 380\r\n0.5 420\r\n1.5 380\r\n1.8 0\r\n";
     let text: String = eng.iter().map(|&b| b as char).collect();
     let mut v = example();
-    v["motors"][0] = json!({"nozzle_station_m": 2.28, "thrust": {"eng": {"text": text}}, "nozzle_exit_radius_m": 0.012});
+    v["motors"][0] =
+        json!({"nozzle_station_m": 2.28, "thrust": {"eng": {"text": text}}, "nozzle_exit_radius_m": 0.012});
     let f: Flight = serde_json::from_value(v.clone()).unwrap();
     let sim = f.build().unwrap();
     let m = &sim.vehicle.motors[0].motor;
@@ -117,7 +118,10 @@ fn site_height_above_sea_level_or_the_ellipsoid() {
     assert_eq!(a.env.earth.site().h_m, 1375.0);
     assert_eq!(a.env.earth.site(), b.env.earth.site());
     e["environment"]["elevation_m"] = json!(1400.0);
-    assert_eq!(build_err(e.clone()), "environment.ellipsoidal_height_m: give either elevation_m or ellipsoidal_height_m, not both");
+    assert_eq!(
+        build_err(e.clone()),
+        "environment.ellipsoidal_height_m: give either elevation_m or ellipsoidal_height_m, not both"
+    );
     e["environment"].as_object_mut().unwrap().remove("elevation_m");
     e["environment"].as_object_mut().unwrap().remove("ellipsoidal_height_m");
     assert_eq!(build_err(e), "environment.elevation_m: required (or ellipsoidal_height_m)");

@@ -112,15 +112,23 @@ pub fn compare_variant(case: &rocketpy::Case, v: &VariantFile) -> Result<report:
 /// The drag and wind of a variant (`b_calm`).
 fn split_variant(case: &rocketpy::Case, v: &VariantFile) -> Result<(rocketpy::DragVariant, String), ValidateError> {
     let (d, wind) = v.variant.split_once('_').unwrap_or((&v.variant, "calm"));
-    let drag = rocketpy::DragVariant::from_key(d)
-        .ok_or_else(|| ValidateError::Field { case: case.name.clone(), field: "variant".into(), reason: format!("unknown drag {d:?}") })?;
+    let drag = rocketpy::DragVariant::from_key(d).ok_or_else(|| ValidateError::Field {
+        case: case.name.clone(),
+        field: "variant".into(),
+        reason: format!("unknown drag {d:?}"),
+    })?;
     Ok((drag, wind.to_string()))
 }
 
 /// Converts, flies and compares one variant, and gives the converted flight with the comparison.
-pub fn compare_converted(case: &rocketpy::Case, v: &VariantFile) -> Result<(report::Comparison, rocketpy::Converted), ValidateError> {
-    let text = std::fs::read_to_string(&v.path).map_err(|e| ValidateError::Read { path: v.path.display().to_string(), reason: e.to_string() })?;
-    let results: Value = serde_json::from_str(&text).map_err(|e| ValidateError::Read { path: v.path.display().to_string(), reason: format!("not JSON: {e}") })?;
+pub fn compare_converted(
+    case: &rocketpy::Case,
+    v: &VariantFile,
+) -> Result<(report::Comparison, rocketpy::Converted), ValidateError> {
+    let text = std::fs::read_to_string(&v.path)
+        .map_err(|e| ValidateError::Read { path: v.path.display().to_string(), reason: e.to_string() })?;
+    let results: Value = serde_json::from_str(&text)
+        .map_err(|e| ValidateError::Read { path: v.path.display().to_string(), reason: format!("not JSON: {e}") })?;
     let (drag, wind) = split_variant(case, v)?;
     let converted = case.convert(drag, &wind)?;
     let measured = measure::fly(&converted)?;
@@ -141,8 +149,12 @@ pub fn run_dir_dumping(dir: &Path, dump: Option<&Path>) -> Result<Vec<report::Co
     for (case, variants) in discover(dir)? {
         for v in &variants {
             let (c, converted) = compare_converted(&case, v).map_err(|e| match e {
-                ValidateError::Build { reason } => ValidateError::Build { reason: format!("{} {}: {reason}", case.name, v.variant) },
-                ValidateError::Flight { reason } => ValidateError::Flight { reason: format!("{} {}: {reason}", case.name, v.variant) },
+                ValidateError::Build { reason } => {
+                    ValidateError::Build { reason: format!("{} {}: {reason}", case.name, v.variant) }
+                }
+                ValidateError::Flight { reason } => {
+                    ValidateError::Flight { reason: format!("{} {}: {reason}", case.name, v.variant) }
+                }
                 other => other,
             })?;
             if let Some(d) = dump {

@@ -86,7 +86,8 @@ pub fn simulation(c: &Converted) -> Result<Simulation, ValidateError> {
     let earth = sim.env.earth.clone();
     let h0 = earth.height_m(&dry_cg_on_pad(&sim));
     let travel = c.rail_exit_travel_m;
-    sim.user_events.push(UserEvent { name: RAIL_EXIT_EVENT.into(), f: Arc::new(move |s: &Sample| s.rail_travel_m - travel) });
+    sim.user_events
+        .push(UserEvent { name: RAIL_EXIT_EVENT.into(), f: Arc::new(move |s: &Sample| s.rail_travel_m - travel) });
     // D's height falling through its launch height, armed only on the way down in free flight or
     // under a parachute, so that the start (where it is zero) and the climb cannot fire it: it is
     // −1 while unarmed and negative from apogee until it crosses.

@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 
 use hpr_service::wire::{
     AeroSpec, CdSpec, ComponentSpec, EnvironmentSpec, Flight, GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec,
-    MotorSpec, NoseShapeSpec, NormalForceSpec, ParachuteSpec, PartMassSpec, RocketSpec, SettingsSpec, ThrustSpec,
+    MotorSpec, NormalForceSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec, RocketSpec, SettingsSpec, ThrustSpec,
     TriggerSpec, WindSpec,
 };
 use serde_json::Value;
@@ -122,7 +122,8 @@ impl Case {
         let name = file.strip_suffix("_inputs.json").unwrap_or(file).to_string();
         // The directory of the inputs file, made absolute so that its parent exists for `.`.
         let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let dir = std::fs::canonicalize(dir).map_err(|e| ValidateError::Read { path: dir.display().to_string(), reason: e.to_string() })?;
+        let dir = std::fs::canonicalize(dir)
+            .map_err(|e| ValidateError::Read { path: dir.display().to_string(), reason: e.to_string() })?;
         let data_root = dir.parent().map(Path::to_path_buf).unwrap_or(dir);
         Ok(Case { name, inputs_path: path.to_path_buf(), inputs, data_root })
     }
@@ -152,7 +153,9 @@ impl Case {
         let sigma = match self.str_at(rocket, "/coordinate_system_orientation")? {
             "tail_to_nose" => 1.0,
             "nose_to_tail" => -1.0,
-            other => return Err(self.field_err("rocket.coordinate_system_orientation", format!("unknown axis {other:?}"))),
+            other => {
+                return Err(self.field_err("rocket.coordinate_system_orientation", format!("unknown axis {other:?}")))
+            }
         };
         let surfaces = rocket["aerodynamic_surfaces"]
             .as_array()
@@ -188,7 +191,10 @@ impl Case {
                         "lvhaack" => NoseShapeSpec::LvHaack,
                         "parabolic" => NoseShapeSpec::Parabolic,
                         "powerseries" if s["power"].as_f64() == Some(0.5) => NoseShapeSpec::PowerHalf,
-                        other => return Err(self.field_err(&format!("{path}/kind"), format!("nose kind {other:?} has no hpr shape"))),
+                        other => {
+                            return Err(self
+                                .field_err(&format!("{path}/kind"), format!("nose kind {other:?} has no hpr shape")))
+                        }
                     };
                     let length = self.num_at(s, "/length")?;
                     nose_end = at + length;
@@ -222,7 +228,10 @@ impl Case {
                         at,
                         ComponentSpec::FinSet {
                             station_m: at,
-                            count: s["n"].as_u64().ok_or_else(|| self.field_err(&format!("{path}/n"), "missing or not a count"))? as u32,
+                            count: s["n"]
+                                .as_u64()
+                                .ok_or_else(|| self.field_err(&format!("{path}/n"), "missing or not a count"))?
+                                as u32,
                             root_chord_m: self.num_at(s, "/root_chord")?,
                             tip_chord_m: self.num_at(s, "/geometry/tip_chord")?,
                             span_m: self.num_at(s, "/span")?,
@@ -236,9 +245,18 @@ impl Case {
                     ));
                 }
                 Some("Tail") => {
-                    tails.push((at, self.num_at(s, "/length")?, self.num_at(s, "/top_radius")?, self.num_at(s, "/bottom_radius")?));
+                    tails.push((
+                        at,
+                        self.num_at(s, "/length")?,
+                        self.num_at(s, "/top_radius")?,
+                        self.num_at(s, "/bottom_radius")?,
+                    ));
                 }
-                other => return Err(self.field_err(&format!("{path}/type"), format!("surface {other:?} has no hpr component"))),
+                other => {
+                    return Err(
+                        self.field_err(&format!("{path}/type"), format!("surface {other:?} has no hpr component"))
+                    )
+                }
             }
         }
         tails.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -249,11 +267,20 @@ impl Case {
         const MIN_TUBE_M: f64 = 1e-6;
         for &(s, len, fore, aft) in &tails {
             if s - at > MIN_TUBE_M {
-                placed.push((at, ComponentSpec::BodyTube { station_m: at, length_m: s - at, radius_m: r, mass: massless.clone() }));
+                placed.push((
+                    at,
+                    ComponentSpec::BodyTube { station_m: at, length_m: s - at, radius_m: r, mass: massless.clone() },
+                ));
             }
             placed.push((
                 s,
-                ComponentSpec::Transition { station_m: s, length_m: len, fore_radius_m: fore, aft_radius_m: aft, mass: massless.clone() },
+                ComponentSpec::Transition {
+                    station_m: s,
+                    length_m: len,
+                    fore_radius_m: fore,
+                    aft_radius_m: aft,
+                    mass: massless.clone(),
+                },
             ));
             at = s + len;
             r = aft;
@@ -261,7 +288,12 @@ impl Case {
         if nozzle_station - at > MIN_TUBE_M {
             placed.push((
                 at,
-                ComponentSpec::BodyTube { station_m: at, length_m: nozzle_station - at, radius_m: r, mass: massless.clone() },
+                ComponentSpec::BodyTube {
+                    station_m: at,
+                    length_m: nozzle_station - at,
+                    radius_m: r,
+                    mass: massless.clone(),
+                },
             ));
         }
 
@@ -276,7 +308,10 @@ impl Case {
             rail_exit_travel = rail_length - (self.num_at(rocket, "/nozzle_position_m")? - upper).abs();
             for z in [upper, lower] {
                 let s = station(z) - 0.5 * BUTTON_DIAMETER_M;
-                placed.push((s, ComponentSpec::RailButton { station_m: s, outer_diameter_m: BUTTON_DIAMETER_M, mass_kg: 0.0 }));
+                placed.push((
+                    s,
+                    ComponentSpec::RailButton { station_m: s, outer_diameter_m: BUTTON_DIAMETER_M, mass_kg: 0.0 },
+                ));
             }
         }
         placed.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -319,7 +354,9 @@ impl Case {
             // The declaration under its RocketPy name, or under a key that starts with it (Prometheus
             // 2022 declares `power_off_table_mach_cd (…)` and `power_on`).
             let declared = &variant["declared"];
-            let decl = declared.get(input).or_else(|| declared.as_object()?.iter().find(|(k, _)| k.starts_with(which)).map(|(_, v)| v));
+            let decl = declared
+                .get(input)
+                .or_else(|| declared.as_object()?.iter().find(|(k, _)| k.starts_with(which)).map(|(_, v)| v));
             let decl = decl.unwrap_or(&Value::Null);
             match sources::is_drag_file(decl) {
                 Some(rel) => {
@@ -334,9 +371,18 @@ impl Case {
                     let rows: Vec<[f64; 2]> = mach.iter().zip(&cd).map(|(&m, &c)| [m, c]).collect();
                     // A constant table is flown as the constant it is.
                     let constant = cd.iter().all(|&c| c == cd[0]);
-                    let flown = if constant { format!("RocketPy's sampled table flown (the constant {})", cd[0]) } else { "RocketPy's sampled table flown".into() };
+                    let flown = if constant {
+                        format!("RocketPy's sampled table flown (the constant {})", cd[0])
+                    } else {
+                        "RocketPy's sampled table flown".into()
+                    };
                     drag_specs.push(if constant { CdSpec::Constant(cd[0]) } else { CdSpec::Table(rows) });
-                    inputs.push(InputSource { input, file: None, note: format!("declared {}, not a file: {flown}", sources::describe(decl)), check: None });
+                    inputs.push(InputSource {
+                        input,
+                        file: None,
+                        note: format!("declared {}, not a file: {flown}", sources::describe(decl)),
+                        check: None,
+                    });
                 }
             }
         }
@@ -359,7 +405,9 @@ impl Case {
                     let h = n.as_f64().unwrap_or(f64::NAN);
                     (TriggerSpec::HeightM(h), Some(h))
                 }
-                other => return Err(self.field_err(&format!("{path}/trigger"), format!("trigger {other} has no hpr form"))),
+                other => {
+                    return Err(self.field_err(&format!("{path}/trigger"), format!("trigger {other} has no hpr form")))
+                }
             };
             trigger_heights_m.push(h);
             parachutes.push(ParachuteSpec {
@@ -396,7 +444,9 @@ impl Case {
         }
 
         // The environment.
-        let env = doc["environments"].get(environment).ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
+        let env = doc["environments"]
+            .get(environment)
+            .ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
         let gravity_text = self.str_at(env, "/gravity_model")?.to_lowercase();
         // Somigliana is hpr's WGS84 normal gravity. A declared constant (NDRT 2020's 9.81 m/s²) keeps
         // RocketPy's Coriolis terms (`Flight.u_dot_generalized`, `- 2 (w_earth × v)`), so it is
@@ -419,7 +469,10 @@ impl Case {
             gravity,
             earth_rotation: true,
             atmosphere: Default::default(),
-            wind: WindSpec::Constant { east_m_s: self.num_at(env, "/wind_u_east_m_s")?, north_m_s: self.num_at(env, "/wind_v_north_m_s")? },
+            wind: WindSpec::Constant {
+                east_m_s: self.num_at(env, "/wind_u_east_m_s")?,
+                north_m_s: self.num_at(env, "/wind_v_north_m_s")?,
+            },
         };
         let launch = LaunchSpec {
             rail_length_m: rail_length,
@@ -428,7 +481,12 @@ impl Case {
             friction: 0.0,
         };
         let mut flight = Flight {
-            rocket: RocketSpec { components, mass_override: Some(mass_override), reference_diameter_m: Some(2.0 * radius), aerodynamics },
+            rocket: RocketSpec {
+                components,
+                mass_override: Some(mass_override),
+                reference_diameter_m: Some(2.0 * radius),
+                aerodynamics,
+            },
             motors: vec![motor],
             parachutes,
             environment,
@@ -452,7 +510,13 @@ impl Case {
             inputs[k].check = Some(check);
         }
         if inputs[thrust_index].file.is_some() {
-            let built = &sim.vehicle.motors.first().ok_or_else(|| ValidateError::Build { reason: "no motor".into() })?.motor.curve;
+            let built = &sim
+                .vehicle
+                .motors
+                .first()
+                .ok_or_else(|| ValidateError::Build { reason: "no motor".into() })?
+                .motor
+                .curve;
             let check = sources::check_thrust(built, &rocketpy_points, rocket["motor"]["total_impulse_Ns"].as_f64())
                 .map_err(|reason| self.field_err("rocket.motor.thrust_curve_as_used_by_rocketpy", reason))?;
             if let Some(why) = check.failure() {
@@ -482,7 +546,11 @@ impl Case {
         let kappa = match self.str_at(a, "/coordinate_system_orientation")? {
             "nozzle_to_combustion_chamber" => 1.0,
             "combustion_chamber_to_nozzle" => -1.0,
-            other => return Err(self.field_err("rocket.motor.coordinate_system_orientation", format!("unknown axis {other:?}"))),
+            other => {
+                return Err(
+                    self.field_err("rocket.motor.coordinate_system_orientation", format!("unknown axis {other:?}"))
+                )
+            }
         };
         let p_nozzle = self.num_at(a, "/nozzle_position")?;
         let fwd = |p: f64| kappa * (p - p_nozzle);
@@ -498,7 +566,10 @@ impl Case {
         match used["interpolation"].as_str() {
             None | Some("linear") => {}
             Some(other) => {
-                return Err(self.field_err("rocket.motor.thrust_curve_as_used_by_rocketpy.interpolation", format!("{other:?} has no hpr form (linear only)")))
+                return Err(self.field_err(
+                    "rocket.motor.thrust_curve_as_used_by_rocketpy.interpolation",
+                    format!("{other:?} has no hpr form (linear only)"),
+                ))
             }
         }
         let (thrust, source) = self.thrust(m, &rocketpy_points)?;
@@ -506,7 +577,10 @@ impl Case {
         let (grains, propellant_mass_kg, length_m, diameter_m, propellant_cg_m) = match class {
             "SolidMotor" => (
                 Some(GrainsSpec {
-                    count: a["grain_number"].as_u64().ok_or_else(|| self.field_err("rocket.motor.grain_number", "missing"))? as u32,
+                    count: a["grain_number"]
+                        .as_u64()
+                        .ok_or_else(|| self.field_err("rocket.motor.grain_number", "missing"))?
+                        as u32,
                     density_kg_m3: self.num_at(a, "/grain_density")?,
                     outer_radius_m: self.num_at(a, "/grain_outer_radius")?,
                     initial_inner_radius_m: self.num_at(a, "/grain_initial_inner_radius")?,
@@ -564,7 +638,15 @@ impl Case {
         let declared = self.motor_kwarg(m, "thrust_source").unwrap_or(&Value::Null);
         let fallback = |why: String| {
             let points = rocketpy_points.iter().map(|&(t, f)| [t, f]).collect();
-            (ThrustSpec::Points(points), InputSource { input: "thrust", file: None, note: format!("{why}: RocketPy's curve as used flown"), check: None })
+            (
+                ThrustSpec::Points(points),
+                InputSource {
+                    input: "thrust",
+                    file: None,
+                    note: format!("{why}: RocketPy's curve as used flown"),
+                    check: None,
+                },
+            )
         };
         let Some((rel, kind)) = declared.as_str().and_then(|s| Some((s, ThrustFile::of(s)?))) else {
             return Ok(fallback(format!("thrust_source is {}, not an .eng or .csv file", sources::describe(declared))));
@@ -580,15 +662,26 @@ impl Case {
         let end = full.burn_time_s();
         let (text, note) = match self.motor_kwarg(m, "burn_time").map(|v| (v, sources::declared_burn_time(v))) {
             None => (text, "read; no burn_time declared".to_string()),
-            Some((v, None)) => return Err(self.field_err("rocket.motor.constructor_kwargs.burn_time", format!("{} is not a time or a pair of times", sources::describe(v)))),
+            Some((v, None)) => {
+                return Err(self.field_err(
+                    "rocket.motor.constructor_kwargs.burn_time",
+                    format!("{} is not a time or a pair of times", sources::describe(v)),
+                ))
+            }
             Some((_, Some((start, _)))) if start != 0.0 => {
-                return Err(self.field_err("rocket.motor.constructor_kwargs.burn_time", format!("a burn starting at {start} s has no hpr form (hpr's curves start at ignition)")))
+                return Err(self.field_err(
+                    "rocket.motor.constructor_kwargs.burn_time",
+                    format!("a burn starting at {start} s has no hpr form (hpr's curves start at ignition)"),
+                ))
             }
             Some((_, Some((_, t)))) if t < end => {
                 let f = full.thrust_n(t);
                 (sources::cut_at_burn_time(kind, &text, t, f), format!("read; cut at the declared burn_time {t} s (the file ends at {end} s), the end point {f} N interpolated"))
             }
-            Some((_, Some((_, t)))) if t > end => (text, format!("read; the declared burn_time {t} s is after the file's end {end} s, which RocketPy keeps")),
+            Some((_, Some((_, t)))) if t > end => (
+                text,
+                format!("read; the declared burn_time {t} s is after the file's end {end} s, which RocketPy keeps"),
+            ),
             Some((_, Some((_, t)))) => (text, format!("read; the declared burn_time {t} s is the file's end")),
         };
         let spec = match kind {

@@ -118,8 +118,10 @@ pub fn latin1(bytes: &[u8]) -> String {
 /// Reads a file that `case` names, relative to `data_root` (the cases directory's parent).
 pub fn read_named(case: &str, data_root: &Path, rel: &str) -> Result<(PathBuf, Vec<u8>), ValidateError> {
     let path = data_root.join(rel);
-    let bytes = std::fs::read(&path)
-        .map_err(|e| ValidateError::Read { path: path.display().to_string(), reason: format!("cannot read {rel:?}, named by case {case}: {e}") })?;
+    let bytes = std::fs::read(&path).map_err(|e| ValidateError::Read {
+        path: path.display().to_string(),
+        reason: format!("cannot read {rel:?}, named by case {case}: {e}"),
+    })?;
     Ok((path, bytes))
 }
 
@@ -259,7 +261,11 @@ pub fn describe(v: &Value) -> String {
 /// reported total impulse. The knots of both curves are compared: thrust is linear between knots
 /// in both codes, so the largest difference of two such curves over their common burn is at one
 /// of them; the burn times (where each drops to zero) are compared apart.
-pub fn check_thrust(built: &ThrustCurve, points: &[(f64, f64)], reported_impulse_ns: Option<f64>) -> Result<CrossCheck, String> {
+pub fn check_thrust(
+    built: &ThrustCurve,
+    points: &[(f64, f64)],
+    reported_impulse_ns: Option<f64>,
+) -> Result<CrossCheck, String> {
     let theirs = ThrustCurve::new(points.to_vec()).map_err(|e| format!("RocketPy's curve as used: {e}"))?;
     let mut knots: Vec<f64> = built.knots_s().iter().chain(theirs.knots_s()).copied().collect();
     knots.sort_by(f64::total_cmp);
@@ -293,15 +299,18 @@ impl CrossCheck {
     /// Why the check fails, if it does.
     pub fn failure(&self) -> Option<String> {
         if !within(self.max_abs_diff, self.tolerance) {
-            return Some(format!("differs from RocketPy's by {:e} at {} (tolerance {:e})", self.max_abs_diff, self.at, self.tolerance));
+            return Some(format!(
+                "differs from RocketPy's by {:e} at {} (tolerance {:e})",
+                self.max_abs_diff, self.at, self.tolerance
+            ));
         }
         if let Some(d) = self.burn_time_diff_s.filter(|&d| !within(d, BURN_TIME_TOL_S)) {
             return Some(format!("burn time differs from RocketPy's by {d:e} s (tolerance {BURN_TIME_TOL_S:e} s)"));
         }
         match self.impulse_rel_diff {
-            Some(d) if !within(d, IMPULSE_REL_TOL) => {
-                Some(format!("total impulse differs from RocketPy's curve as used by {d:e} relative (tolerance {IMPULSE_REL_TOL:e})"))
-            }
+            Some(d) if !within(d, IMPULSE_REL_TOL) => Some(format!(
+                "total impulse differs from RocketPy's curve as used by {d:e} relative (tolerance {IMPULSE_REL_TOL:e})"
+            )),
             _ => None,
         }
     }
@@ -317,7 +326,15 @@ pub fn check_drag(sim: &Simulation, power_on: bool, mach: &[f64], cd: &[f64]) ->
             (worst, at) = (d, m);
         }
     }
-    CrossCheck { points: mach.len(), max_abs_diff: worst, at, tolerance: CD_ABS_TOL, burn_time_diff_s: None, impulse_rel_diff: None, impulse_rel_diff_reported: None }
+    CrossCheck {
+        points: mach.len(),
+        max_abs_diff: worst,
+        at,
+        tolerance: CD_ABS_TOL,
+        burn_time_diff_s: None,
+        impulse_rel_diff: None,
+        impulse_rel_diff_reported: None,
+    }
 }
 
 #[cfg(test)]

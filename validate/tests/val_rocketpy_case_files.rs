@@ -101,7 +101,12 @@ fn val_rocketpy_drag_files_give_rocketpys_table() {
                 Some(k) => {
                     // 1e-12 in C_D: the rounding of a linear interpolation of values near 1 (sources.rs).
                     assert_eq!(k.tolerance, CD_ABS_TOL);
-                    assert!(k.max_abs_diff <= CD_ABS_TOL, "{name} {input}: C_D differs by {:e} at Mach {}", k.max_abs_diff, k.at);
+                    assert!(
+                        k.max_abs_diff <= CD_ABS_TOL,
+                        "{name} {input}: C_D differs by {:e} at Mach {}",
+                        k.max_abs_diff,
+                        k.at
+                    );
                     assert_eq!(k.points, 301, "{name} {input}: RocketPy samples Mach 0 to 3 by 0.01");
                 }
                 None => assert!(d.note.contains("not a file"), "{name} {input}: {}", d.note),
@@ -140,13 +145,21 @@ fn regress_flight_json_alone_reproduces_the_flight() {
 #[test]
 fn regress_file_that_differs_from_rocketpys_curve_is_refused() {
     let mut c = case("calisto");
-    let knot = c.inputs.pointer_mut("/rocket/motor/thrust_curve_as_used_by_rocketpy/points_t_s_thrust_N/5/1").expect("a sixth knot");
+    let knot = c
+        .inputs
+        .pointer_mut("/rocket/motor/thrust_curve_as_used_by_rocketpy/points_t_s_thrust_N/5/1")
+        .expect("a sixth knot");
     *knot = serde_json::json!(knot.as_f64().expect("a thrust") + 1.0);
     let e = c.convert(DragVariant::B, "calm").expect_err("a 1 N difference must be refused");
     let msg = e.to_string();
     assert!(matches!(e, hpr_validate::ValidateError::CrossCheck { .. }), "{msg}");
     // The difference found is the 1 N put in, to the rounding of numbers of order 2000 (1e-12).
-    assert!(msg.starts_with("calisto: ") && msg.contains("Cesaroni_M1670.eng") && msg.contains("differs from RocketPy's by 1e0"), "{msg}");
+    assert!(
+        msg.starts_with("calisto: ")
+            && msg.contains("Cesaroni_M1670.eng")
+            && msg.contains("differs from RocketPy's by 1e0"),
+        "{msg}"
+    );
 }
 
 /// A file the case names that is not there is an error naming the path.

@@ -75,19 +75,29 @@ pub struct ApiError {
 impl ApiError {
     /// A new error.
     pub fn new(status: StatusCode, code: ErrorCode, path: Option<String>, reason: impl Into<String>) -> Self {
-        Self { status, body: ErrorBody { error: ErrorDetail { code, path, reason: reason.into() } }, retry_after_s: None }
+        Self {
+            status,
+            body: ErrorBody { error: ErrorDetail { code, path, reason: reason.into() } },
+            retry_after_s: None,
+        }
     }
 
     /// 503 Busy with a Retry-After.
     pub fn busy(what: &str, retry_after_s: u64) -> Self {
-        let mut e = Self::new(StatusCode::SERVICE_UNAVAILABLE, ErrorCode::Busy, None, format!("every {what} slot is taken: retry later"));
+        let mut e = Self::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            ErrorCode::Busy,
+            None,
+            format!("every {what} slot is taken: retry later"),
+        );
         e.retry_after_s = Some(retry_after_s);
         e
     }
 
     /// 503 while shutting down.
     pub fn shutting_down() -> Self {
-        let mut e = Self::new(StatusCode::SERVICE_UNAVAILABLE, ErrorCode::ShuttingDown, None, "the server is shutting down");
+        let mut e =
+            Self::new(StatusCode::SERVICE_UNAVAILABLE, ErrorCode::ShuttingDown, None, "the server is shutting down");
         e.retry_after_s = Some(1);
         e
     }
@@ -105,7 +115,12 @@ impl ApiError {
 
 impl From<FieldError> for ApiError {
     fn from(e: FieldError) -> Self {
-        Self::new(StatusCode::UNPROCESSABLE_ENTITY, ErrorCode::InvalidValue, (!e.path.is_empty()).then_some(e.path), e.reason)
+        Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            ErrorCode::InvalidValue,
+            (!e.path.is_empty()).then_some(e.path),
+            e.reason,
+        )
     }
 }
 
@@ -113,7 +128,9 @@ impl From<RequestError> for ApiError {
     fn from(e: RequestError) -> Self {
         match e {
             RequestError::Invalid(f) => f.into(),
-            m @ RequestError::Malformed { .. } => Self::new(StatusCode::BAD_REQUEST, ErrorCode::MalformedJson, None, m.to_string()),
+            m @ RequestError::Malformed { .. } => {
+                Self::new(StatusCode::BAD_REQUEST, ErrorCode::MalformedJson, None, m.to_string())
+            }
         }
     }
 }

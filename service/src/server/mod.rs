@@ -32,10 +32,10 @@ use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::request_id::{MakeRequestId, PropagateRequestIdLayer, RequestId, SetRequestIdLayer};
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
+use crate::examples;
 use crate::request::{filter_row, parse_body, FlightLimits, FlightRequest};
 use crate::stream;
 use crate::sweep::{run_sweep, RunHooks, SweepLimits, SweepRequest, SweepStop};
-use crate::examples;
 use error::{ApiError, ErrorCode};
 use metrics::Metrics;
 
@@ -145,7 +145,11 @@ pub struct AppState(pub Arc<Inner>);
 impl AppState {
     /// State for these settings, with its own flight pool.
     pub fn new(settings: Settings) -> std::io::Result<Self> {
-        let threads = if settings.worker_threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { settings.worker_threads };
+        let threads = if settings.worker_threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            settings.worker_threads
+        };
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .thread_name(|i| format!("hpr-flight-{i}"))
@@ -210,13 +214,14 @@ fn cors(origins: &[String]) -> CorsLayer {
 /// streams.
 pub fn app(state: AppState) -> Router {
     let settings = &state.0.settings;
-    let trace = TraceLayer::new_for_http().make_span_with(|r: &Request<Body>| {
-        let id = r.headers().get("x-request-id").and_then(|v| v.to_str().ok()).unwrap_or("-");
-        tracing::info_span!("request", method = %r.method(), path = %r.uri().path(), request_id = %id)
-    })
-    // One line a response at info, with its status and the time to its head (a stream's body
-    // goes on after it).
-    .on_response(DefaultOnResponse::new().level(tracing::Level::INFO));
+    let trace = TraceLayer::new_for_http()
+        .make_span_with(|r: &Request<Body>| {
+            let id = r.headers().get("x-request-id").and_then(|v| v.to_str().ok()).unwrap_or("-");
+            tracing::info_span!("request", method = %r.method(), path = %r.uri().path(), request_id = %id)
+        })
+        // One line a response at info, with its status and the time to its head (a stream's body
+        // goes on after it).
+        .on_response(DefaultOnResponse::new().level(tracing::Level::INFO));
     let api = Router::new()
         .route("/flights", post(post_flight))
         .route("/sweeps", post(post_sweep))
@@ -225,24 +230,33 @@ pub fn app(state: AppState) -> Router {
         .route("/healthz", get(healthz))
         .route("/readyz", get(readyz))
         .route("/metrics", get(get_metrics))
-        .method_not_allowed_fallback(|| async { ApiError::new(StatusCode::METHOD_NOT_ALLOWED, ErrorCode::MethodNotAllowed, None, "the route has no such method; see /docs") })
+        .method_not_allowed_fallback(|| async {
+            ApiError::new(
+                StatusCode::METHOD_NOT_ALLOWED,
+                ErrorCode::MethodNotAllowed,
+                None,
+                "the route has no such method; see /docs",
+            )
+        })
         .layer(DefaultBodyLimit::max(settings.max_body_bytes))
         .with_state(state.clone());
     let docs: Router = utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi::spec()).into();
-    api.merge(docs)
-        .fallback(|| async { ApiError::not_found("no such route; see /docs") })
-        .layer(
-            tower::ServiceBuilder::new()
-                .layer(SetRequestIdLayer::x_request_id(Ids::default()))
-                .layer(trace)
-                .layer(PropagateRequestIdLayer::x_request_id())
-                .layer(cors(&settings.cors_origins)),
-        )
+    api.merge(docs).fallback(|| async { ApiError::not_found("no such route; see /docs") }).layer(
+        tower::ServiceBuilder::new()
+            .layer(SetRequestIdLayer::x_request_id(Ids::default()))
+            .layer(trace)
+            .layer(PropagateRequestIdLayer::x_request_id())
+            .layer(cors(&settings.cors_origins)),
+    )
 }
 
 /// Serves `state` on `listener` until `signal` resolves or the shutdown token is cancelled,
 /// then ends the open streams with an error line and drains for at most `drain_s`.
-pub async fn serve(listener: tokio::net::TcpListener, state: AppState, signal: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+pub async fn serve(
+    listener: tokio::net::TcpListener,
+    state: AppState,
+    signal: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
     let token = state.shutdown_token().clone();
     let drain = Duration::from_secs_f64(state.0.settings.drain_s.max(0.0));
     let t = token.clone();
@@ -332,7 +346,10 @@ fn slot(state: &AppState, sem: &Arc<Semaphore>, what: &str) -> Result<OwnedSemap
         (status = 503, description = "Every flight slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
     )
 )]
-pub async fn post_flight(State(state): State<AppState>, body: Result<Bytes, BytesRejection>) -> Result<Response, ApiError> {
+pub async fn post_flight(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
     start_flight(&state, body).await.map_err(|e| state.reject(e))
 }
 
@@ -410,7 +427,10 @@ impl RunHooks for Hooks<'_> {
         (status = 503, description = "Every sweep slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
     )
 )]
-pub async fn post_sweep(State(state): State<AppState>, body: Result<Bytes, BytesRejection>) -> Result<Response, ApiError> {
+pub async fn post_sweep(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Result<Response, ApiError> {
     start_sweep(&state, body).await.map_err(|e| state.reject(e))
 }
 
@@ -432,13 +452,19 @@ async fn start_sweep(state: &AppState, body: Result<Bytes, BytesRejection>) -> R
         let _g = span.enter();
         let t0 = Instant::now();
         let cancel = || token.is_cancelled() || tx.is_closed();
-        let result = run_sweep(&plan, &inner.pool, inner.settings.sweep_batch, &cancel, &Hooks(&inner.metrics), |chunk, _| {
-            tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string())
-        });
+        let result =
+            run_sweep(&plan, &inner.pool, inner.settings.sweep_batch, &cancel, &Hooks(&inner.metrics), |chunk, _| {
+                tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string())
+            });
         inner.metrics.sweeps_active.fetch_sub(1, Relaxed);
         drop(permit);
         match result {
-            Ok(a) => tracing::info!(runs = a.runs, failed = a.failed.total, elapsed_ms = t0.elapsed().as_secs_f64() * 1e3, "sweep done"),
+            Ok(a) => tracing::info!(
+                runs = a.runs,
+                failed = a.failed.total,
+                elapsed_ms = t0.elapsed().as_secs_f64() * 1e3,
+                "sweep done"
+            ),
             Err(SweepStop::Cancelled { done }) => tracing::info!(done, "sweep stopped: client gone or shutdown"),
             Err(e) => tracing::info!(error = %e, "sweep stopped"),
         }
@@ -512,7 +538,8 @@ pub async fn get_metrics(State(state): State<AppState>) -> Response {
 
 /// Sets up logging: `RUST_LOG` filters (default `info`); JSON lines on `json`.
 pub fn init_logging(json: bool) {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
     let b = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr);
     let _ = if json { b.json().with_current_span(true).with_span_list(false).try_init() } else { b.try_init() };
 }

@@ -165,7 +165,10 @@ pub enum SweepStreamLine {
 /// The API.
 #[derive(OpenApi)]
 #[openapi(
-    info(title = "hpr", description = "Six-degree-of-freedom flight simulation of high-power rockets: single flights and Monte Carlo sweeps, streamed as NDJSON. Every error response has the body `ErrorBody`."),
+    info(
+        title = "hpr",
+        description = "Six-degree-of-freedom flight simulation of high-power rockets: single flights and Monte Carlo sweeps, streamed as NDJSON. Every error response has the body `ErrorBody`."
+    ),
     paths(
         super::post_flight,
         super::post_sweep,
