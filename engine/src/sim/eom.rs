@@ -1,0 +1,599 @@
+//! The equations of motion in every phase: the derivative of the 13-component state at (t, y)
+//! on the pad, on the rail, in free flight and under a canopy, and the sample of everything
+//! derived there (spec: Equations of motion, Aerodynamics in flight, Phases).
+
+use crate::frames::{Attitude, Body, Launch, Mat3, Vec3};
+use crate::ode::System;
+use crate::recorder::{Phase, Sample};
+use crate::vehicle::{motor_time, Vehicle};
+
+use super::{SimError, Simulation, State, N};
+
+/// Sum of open parachute drag areas, and whether any is open.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Chutes {
+    pub(super) cd_s_m2: f64,
+}
+
+/// What the derivative depends on besides (t, y): the phase and the current interval.
+pub(super) struct Ctx<'a> {
+    pub(super) sim: &'a Simulation,
+    pub(super) phase: Phase,
+    pub(super) interval: (f64, f64),
+    pub(super) burning: Vec<bool>,
+    pub(super) any_burning: bool,
+    pub(super) chutes: Chutes,
+    /// Rail axis in L (pad and rail phases).
+    pub(super) axis: Vec3<Launch>,
+    /// Nose-tip position at the start (for rail travel).
+    pub(super) r_o0: Vec3<Launch>,
+    /// The mass properties over an interval where no motor burns (they are constant there),
+    /// with the inverse of the inertia about the centre of mass.
+    pub(super) fixed_mass: Option<crate::vehicle::MassProps>,
+    pub(super) fixed_ic_inv: Option<nalgebra::Matrix3<f64>>,
+    /// The dry parts' moments, which every mass property sums the propellant onto.
+    pub(super) dry: crate::vehicle::DryMoments,
+    /// Under a canopy with no motor burning: the centre of mass's offset from the nose tip in
+    /// L, R(q) r, constant because the attitude and the mass are (set where an interval
+    /// starts, with the state at hand).
+    pub(super) descent_offset: Option<Vec3<Launch>>,
+    /// Each motor's nozzle gyration tensor S_k = (r_e²/4) diag(1, 1, 2) + |n|² 1 − n nᵀ about
+    /// the nose tip (spec: T21), constant through the flight.
+    pub(super) nozzle_gyration: Vec<Mat3<Body>>,
+    /// The last derivative's (t, y) and sample: the integrator's last stage is at the step's
+    /// end, so the step-end sample and event probes there reuse it. Boxed and written in
+    /// place: moving a sample at every evaluation cost 6% of a flight.
+    pub(super) last: Option<Box<LastEval>>,
+}
+
+/// The point and the sample of the last derivative evaluation (t is NaN when they no longer
+/// hold: NaN matches no time, and the box is kept for the next evaluation).
+pub(super) struct LastEval {
+    pub(super) t: f64,
+    pub(super) y: State,
+    pub(super) s: Sample,
+}
+
+/// Everything the derivative computes, kept for the sample.
+pub(super) struct Eval {
+    pub(super) dy: State,
+    pub(super) s: Sample,
+    /// On the pad and the rail: the net force along the rail, T20·z_B − μ|T20_⊥|, N.
+    pub(super) rail_force_n: f64,
+}
+
+/// The total angle of attack, between z_B and the airflow at the centre of mass, rad.
+#[inline]
+pub(super) fn angle_of_attack(s: &Sample) -> f64 {
+    if s.airspeed_m_s > 0.0 {
+        (s.axial_airspeed_m_s / s.airspeed_m_s).clamp(-1.0, 1.0).acos()
+    } else {
+        0.0
+    }
+}
+
+/// Each motor's nozzle gyration tensor S_k = (r_e²/4) diag(1, 1, 2) + |n|² 1 − n nᵀ about the
+/// nose tip (spec: T21).
+pub(super) fn nozzle_gyration(veh: &Vehicle) -> Vec<Mat3<Body>> {
+    veh.motors
+        .iter()
+        .map(|mm| {
+            let re2 = mm.motor.nozzle_exit_radius_m.powi(2);
+            Mat3::diag(0.25 * re2, 0.25 * re2, 0.5 * re2) + Mat3::steiner(1.0, &mm.nozzle())
+        })
+        .collect()
+}
+
+/// The state's attitude as the matrix turning body axes into L, from the quaternion of any
+/// length (the same rotation as the normalized one's, spec: State).
+#[inline]
+pub(super) fn attitude_matrix(y: &State) -> crate::frames::RotMatrix<Body, Launch> {
+    crate::frames::RotMatrix::from_wxyz(y[6], y[7], y[8], y[9])
+}
+
+/// The state's attitude, normalized (spec: State): by one square root and one division.
+#[inline]
+pub(super) fn quat_of(y: &State) -> Attitude {
+    let k = 1.0 / (y[6] * y[6] + y[7] * y[7] + y[8] * y[8] + y[9] * y[9]).sqrt();
+    Attitude::from_unit(nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(
+        y[6] * k,
+        y[7] * k,
+        y[8] * k,
+        y[9] * k,
+    )))
+}
+
+impl<'a> Ctx<'a> {
+    /// The derivative and the sample at (t, y).
+    pub(super) fn eval(&self, t: f64, y: &State) -> Result<Eval, SimError> {
+        let mut dy = [0.0; N];
+        let mut s = Sample::default();
+        let rail_force_n = self.eval_into::<true>(t, y, &mut dy, &mut s)?;
+        Ok(Eval { dy, s, rail_force_n })
+    }
+
+    /// The derivative at (t, y) into `dy_out` and, with `SAMPLE`, the sample into `s_out`;
+    /// returns the net force along the rail on the pad and the rail (T20·z_B − μ|T20_⊥|, N),
+    /// zero otherwise. The inner stages of a step need no sample: without it the compiler drops
+    /// what only the sample uses.
+    #[inline]
+    pub(super) fn eval_into<const SAMPLE: bool>(
+        &self,
+        t: f64,
+        y: &State,
+        dy_out: &mut State,
+        s_out: &mut Sample,
+    ) -> Result<f64, SimError> {
+        let sim = self.sim;
+        let veh = &sim.vehicle;
+        let earth = &sim.env.earth;
+        let r_o = Vec3::<Launch>::new(y[0], y[1], y[2]);
+        let v_o = Vec3::<Launch>::new(y[3], y[4], y[5]);
+        if let (false, Some(offset)) = (SAMPLE, self.descent_offset) {
+            // A step's inner stages under a canopy need the point mass's acceleration alone:
+            // the same arithmetic as below, without what only the sample or the body uses.
+            let m = self.fixed_mass.map_or(f64::NAN, |p| p.m_kg);
+            let local = earth.local(&(r_o + offset));
+            let h_asl = local.h_m - earth.geoid_undulation_m();
+            let (air, _) = sim
+                .env
+                .atmosphere
+                .air_and_inverse_sound_speed(h_asl)
+                .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
+            let wind = sim.env.wind.at(h_asl);
+            let w_l = local.gravity * m - earth.rotation().cross(&v_o) * (2.0 * m);
+            let v_rel = v_o - wind;
+            let drag = v_rel * (-0.5 * air.density_kg_m3 * self.chutes.cd_s_m2 * v_rel.norm());
+            let a = (w_l + drag) * (1.0 / m);
+            let dy = [y[3], y[4], y[5], a.x(), a.y(), a.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            if !dy.iter().all(|v| v.is_finite()) {
+                return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
+            }
+            *dy_out = dy;
+            return Ok(0.0);
+        }
+        let rot = quat_of(y);
+        // Body → L as a matrix, and L → body by its transpose.
+        let rm = attitude_matrix(y);
+        let free = self.phase == Phase::Free;
+        let w = if free { Vec3::<Body>::new(y[10], y[11], y[12]) } else { Vec3::zeros() };
+
+        // Each burning motor's (ṁ_k, m̈_k), from the mass properties' own differences.
+        let mut rates = [(0.0, 0.0); 4];
+        let ms = match &self.fixed_mass {
+            Some(p) => crate::vehicle::MassState {
+                p: *p,
+                mdot: 0.0,
+                r_dot: Vec3::zeros(),
+                r_ddot: Vec3::zeros(),
+                i_o_dot: Mat3::zeros(),
+            },
+            None => veh.mass_state_on(&self.dry, t, self.interval, &self.burning, self.any_burning, &mut rates),
+        };
+        let m = ms.p.m_kg;
+        let r = ms.p.r;
+        let p_cm = r_o + rm.apply(&r);
+        let local = earth.local(&p_cm);
+        let h = local.h_m;
+        let h_asl = h - earth.geoid_undulation_m();
+        let (air, inv_sound) = sim
+            .env
+            .atmosphere
+            .air_and_inverse_sound_speed(h_asl)
+            .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
+        let wind = sim.env.wind.at(h_asl);
+        // Off free flight ω = 0 and the centre of mass moves with the nose tip.
+        let v_cm = if free { v_o + rm.apply(&w.cross(&r)) } else { v_o };
+        let v_air_b = rm.apply_inverse(&(v_cm - wind));
+        let speed = v_air_b.norm();
+        let mach = speed * inv_sound;
+        let rho = air.density_kg_m3;
+        let q_pa = 0.5 * rho * speed * speed;
+
+        // Gravity and Coriolis at the centre of mass (spec: W).
+        let g = local.gravity;
+        let omega_e = earth.rotation();
+        let w_l = g * m - omega_e.cross(&v_cm) * (2.0 * m);
+        let w_b = rm.apply_inverse(&w_l);
+
+        let mut dy = [0.0; N];
+        let mut aero_b: Vec3<Body>;
+        let mut thrust = 0.0;
+        let mut a_o_l = Vec3::<Launch>::zeros();
+        let mut omega_dot = Vec3::<Body>::zeros();
+        let mut rail_force_n = 0.0;
+
+        if self.phase == Phase::Descent {
+            // Point-mass descent under the open canopies: −½ρ C_D S |v_rel| v_rel
+            // (RocketPy 1.13.0, Flight.u_dot_parachute, without its added mass; ADR 0010).
+            let v_rel = v_cm - wind;
+            let drag = v_rel * (-0.5 * rho * self.chutes.cd_s_m2 * v_rel.norm());
+            let a = (w_l + drag) * (1.0 / m);
+            aero_b = rm.apply_inverse(&drag);
+            a_o_l = a;
+            dy[0] = y[3];
+            dy[1] = y[4];
+            dy[2] = y[5];
+            dy[3] = a.x();
+            dy[4] = a.y();
+            dy[5] = a.z();
+        } else {
+            let aero = &veh.aero;
+            let area = aero.reference_area_m2;
+            if mach > aero.max_mach && !aero.surfaces.is_empty() {
+                return Err(SimError::Aero { mach, t_s: t });
+            }
+            // Axial force from the whole rocket's drag: −q A C_A cos α z_B, written
+            // −½ρ A C_A V u_z so that it opposes the axial flow from either end and vanishes
+            // broadside (ADR 0002).
+            let powered = self.any_burning && !sim.settings.full_base_drag_under_power;
+            let cd = if powered { aero.drag.power_on.at(mach) } else { aero.drag.power_off.at(mach) };
+            aero_b = Vec3::new(0.0, 0.0, -0.5 * rho * area * cd * speed * v_air_b.z());
+            let mut moment_b = Vec3::<Body>::zeros();
+            // Normal force component by component, each in its own local flow
+            // v_O − wind + ω × p_i, as C_Nα sin α along the crossflow (spec; Niskanen 2013
+            // eq. 3.16–3.17): −½ρ A C_Nα |v_i| v_⊥.
+            if !aero.surfaces.is_empty() {
+                let v_o_air = rm.apply_inverse(&(v_o - wind));
+                for surf in &aero.surfaces {
+                    let p = Vec3::<Body>::new(0.0, 0.0, -surf.station_m);
+                    let v_i = v_o_air + w.cross(&p);
+                    let k = -0.5 * rho * area * surf.cn_alpha.at(mach) * v_i.norm();
+                    let f = Vec3::<Body>::new(k * v_i.x(), k * v_i.y(), 0.0);
+                    aero_b += f;
+                    moment_b += p.cross(&f);
+                }
+            }
+            // Roll forcing and damping (spec: Roll): ½ρ V A d C_l0 u_z + ρ V A d² C_lp p / 4.
+            if let Some(roll) = &aero.roll {
+                let d = aero.reference_length_m;
+                let mz = 0.5 * rho * speed * area * d * roll.c_l0 * v_air_b.z()
+                    + 0.25 * rho * speed * area * d * d * roll.c_lp * w.z();
+                moment_b += Vec3::new(0.0, 0.0, mz);
+            }
+
+            // Thrust and the mass terms (spec: T03, T04, T20, T21).
+            let mut sum_mdot_nr = Vec3::<Body>::zeros();
+            let mut sum_mddot_nr = Vec3::<Body>::zeros();
+            let mut sum_mdot_s = Mat3::<Body>::zeros();
+            let mut m_t = Vec3::<Body>::zeros();
+            // With no motor burning every one of these terms is zero (the mass properties are
+            // fixed): the loop and the sums below are skipped.
+            let motors: &[crate::vehicle::MotorMount] = if self.any_burning { &veh.motors } else { &[] };
+            for (k, mm) in motors.iter().enumerate() {
+                if !self.burning[k] {
+                    continue;
+                }
+                let tk = mm.motor.thrust_while_burning_n(motor_time(mm, t, true), air.pressure_pa);
+                thrust += tk;
+                let n = mm.nozzle();
+                m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
+                if ms.mdot != 0.0 {
+                    let (mdot_k, mddot_k) = match rates.get(k) {
+                        Some(r) => *r,
+                        None => veh.motor_rates(k, t, self.interval, true),
+                    };
+                    let nr = n - r;
+                    sum_mdot_nr += nr * mdot_k;
+                    sum_mddot_nr += nr * mddot_k;
+                    sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
+                }
+            }
+            let burning = self.any_burning;
+            let thrust_b = Vec3::<Body>::new(0.0, 0.0, thrust);
+            let t03 = sum_mdot_nr * 2.0 - ms.r_dot * (2.0 * m);
+            let t04 = thrust_b - ms.r_ddot * m - ms.r_dot * (2.0 * ms.mdot) + sum_mddot_nr;
+
+            match self.phase {
+                Phase::Free => {
+                    let mr = r * m;
+                    let i_o = ms.p.i_o;
+                    let (t20, t21) = if burning {
+                        (
+                            -w.cross(&w.cross(&mr)) + w.cross(&t03) + t04 + w_b + aero_b,
+                            -w.cross(&i_o.apply(&w))
+                                + (sum_mdot_s - ms.i_o_dot).apply(&w)
+                                + r.cross(&w_b)
+                                + moment_b
+                                + m_t,
+                        )
+                    } else {
+                        // T03, T04, the mass-flow terms and the thrust moment are zero.
+                        (-w.cross(&w.cross(&mr)) + w_b + aero_b, -w.cross(&i_o.apply(&w)) + r.cross(&w_b) + moment_b)
+                    };
+                    let rhs = t21 - r.cross(&t20);
+                    let wd = match &self.fixed_ic_inv {
+                        Some(inv) => inv * rhs.v,
+                        None => {
+                            let i_c = i_o - Mat3::steiner(m, &r);
+                            i_c.m
+                                .try_inverse()
+                                .map(|inv| inv * rhs.v)
+                                .ok_or(SimError::NonFinite { t_s: t, stage: "inertia" })?
+                        }
+                    };
+                    omega_dot = Vec3::from_raw(wd);
+                    let a_o_b = t20 * (1.0 / m) - omega_dot.cross(&r);
+                    a_o_l = rm.apply(&a_o_b);
+                    // q̇ = ½ q ⊗ (0, ω), with the normalized q.
+                    let q = rot.q.quaternion();
+                    let wq = nalgebra::Quaternion::new(0.0, w.x(), w.y(), w.z());
+                    let qd = q * wq * 0.5;
+                    dy[6] = qd.w;
+                    dy[7] = qd.i;
+                    dy[8] = qd.j;
+                    dy[9] = qd.k;
+                    dy[10] = omega_dot.x();
+                    dy[11] = omega_dot.y();
+                    dy[12] = omega_dot.z();
+                }
+                Phase::Rail | Phase::Pad => {
+                    // With ω = 0, T20 = T04 + W + A; the rail takes the part across the axis
+                    // and Coulomb friction μ|T20_⊥| opposes the motion (spec: Phases).
+                    let t20 = t04 + w_b + aero_b;
+                    let along = t20.z();
+                    let across = (t20.x() * t20.x() + t20.y() * t20.y()).sqrt();
+                    rail_force_n = along - sim.rail.friction * across;
+                    let a = rail_force_n / m;
+                    if self.phase == Phase::Rail {
+                        a_o_l = self.axis * a;
+                    }
+                }
+                Phase::Descent => unreachable!(),
+            }
+            if self.phase != Phase::Pad {
+                dy[0] = y[3];
+                dy[1] = y[4];
+                dy[2] = y[5];
+                dy[3] = a_o_l.x();
+                dy[4] = a_o_l.y();
+                dy[5] = a_o_l.z();
+            }
+        }
+
+        if !dy.iter().all(|v| v.is_finite()) {
+            return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
+        }
+        *dy_out = dy;
+        if !SAMPLE {
+            return Ok(rail_force_n);
+        }
+        let up = local.up;
+        *s_out = Sample {
+            t_s: t,
+            phase: self.phase,
+            r_o,
+            v_o,
+            q_wxyz: rot.wxyz(),
+            omega: w,
+            r_cm: p_cm,
+            v_cm,
+            a_o: a_o_l,
+            omega_dot,
+            h_cm_m: h,
+            h_cm_rate_m_s: up.dot(&v_cm),
+            lat_lon_deg: (f64::NAN, f64::NAN),
+            airspeed_m_s: speed,
+            mach,
+            q_pa,
+            // Filled in by `Runner::bare_sample` for the samples that are kept: the arccosine
+            // cost 5% of a flight when taken at every evaluation.
+            alpha_rad: f64::NAN,
+            axial_airspeed_m_s: v_air_b.z(),
+            thrust_n: thrust,
+            mass_kg: m,
+            cg_station_m: -r.z(),
+            aero_force: aero_b,
+            weight: w_b,
+            rail_travel_m: (r_o - self.r_o0).dot(&self.axis),
+        };
+        Ok(rail_force_n)
+    }
+
+    /// Forgets the last derivative's point, when the equations change under it (a new interval,
+    /// a canopy opening).
+    pub(super) fn forget_last(&mut self) {
+        if let Some(l) = &mut self.last {
+            l.t = f64::NAN;
+        }
+    }
+
+    /// The last derivative's sample, when it was taken at (t, y).
+    #[inline]
+    pub(super) fn cached(&self, t: f64, y: &State) -> Option<&Sample> {
+        match &self.last {
+            Some(l) if l.t == t && l.y == *y => Some(&l.s),
+            _ => None,
+        }
+    }
+
+    /// The pad's force margin along the rail: T20·z_B − μ|T20_⊥| with ω = 0 (spec: Pad).
+    pub(super) fn pad_margin(&self, t: f64, y: &State) -> Result<f64, SimError> {
+        Ok(self.eval(t, y)?.rail_force_n)
+    }
+}
+
+impl System<N> for Ctx<'_> {
+    type Error = SimError;
+    fn deriv(&mut self, t: f64, y: &State, dy: &mut State) -> Result<(), SimError> {
+        let mut unused = Sample::default();
+        self.eval_into::<false>(t, y, dy, &mut unused).map(|_| ())
+    }
+    /// At a step's end the sample is kept: the step's end sample and the event probes there
+    /// reuse it.
+    fn deriv_at_end(&mut self, t: f64, y: &State, dy: &mut State) -> Result<(), SimError> {
+        let mut last = match self.last.take() {
+            Some(b) => b,
+            None => Box::new(LastEval { t: f64::NAN, y: [f64::NAN; N], s: Sample::default() }),
+        };
+        last.t = f64::NAN;
+        let r = self.eval_into::<true>(t, y, dy, &mut last.s);
+        if r.is_ok() {
+            last.t = t;
+            last.y = *y;
+        }
+        self.last = Some(last);
+        r.map(|_| ())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atmosphere::{Atmosphere, Wind};
+    use crate::earth::Earth;
+    use crate::fixtures::{self, flat_env, no_aero, uniform_air, vehicle};
+    use crate::sim::Environment;
+
+    fn ctx(sim: &Simulation, phase: Phase, interval: (f64, f64)) -> Ctx<'_> {
+        let burning: Vec<bool> =
+            sim.vehicle.motors.iter().map(|m| m.ignition_s <= interval.0 && interval.1 <= m.burnout_s()).collect();
+        let any_burning = burning.iter().any(|b| *b);
+        Ctx {
+            sim,
+            phase,
+            interval,
+            burning,
+            any_burning,
+            chutes: Chutes::default(),
+            axis: sim.rail_axis(),
+            r_o0: Vec3::zeros(),
+            fixed_mass: None,
+            fixed_ic_inv: None,
+            dry: sim.vehicle.dry_moments(),
+            descent_offset: None,
+            nozzle_gyration: nozzle_gyration(&sim.vehicle),
+            last: None,
+        }
+    }
+
+    fn vacuum_sim(g: f64) -> Simulation {
+        let env = flat_env(g, uniform_air(101_325.0, 288.15), Wind::CALM);
+        Simulation::new(vehicle(no_aero(), true), env, fixtures::rail())
+    }
+
+    /// For an axisymmetric rocket turning slowly about a transverse axis, the flight equations
+    /// reduce to the classical jet damping about the centre of mass,
+    /// I_c ω̇ = [ṁ (r_e²/4 + l²) − İ_c] ω, l from the centre of mass to the nozzle exit
+    /// (spec: "The classical limit"; Thomson 1986, Introduction to Space Dynamics, §7.9). The
+    /// only difference is the rounding of central differences of smooth mass properties
+    /// (h = 1e-4 s, error h² İ‴/6), far below 1e-6 relative.
+    #[test]
+    fn jet_damping_matches_the_classical_form() {
+        let sim = vacuum_sim(0.0);
+        let c = ctx(&sim, Phase::Free, (0.5, 2.5));
+        let t = 1.3;
+        let w = 1e-3;
+        let att = Attitude::from_rail(core::f64::consts::FRAC_PI_2, 0.0).wxyz();
+        let y = [0.0, 0.0, 100.0, 0.0, 0.0, 50.0, att[0], att[1], att[2], att[3], w, 0.0, 0.0];
+        let e = c.eval(t, &y).unwrap();
+        let wdot = e.dy[10];
+
+        let veh = &sim.vehicle;
+        let mm = &veh.motors[0];
+        let ic = |t: f64| {
+            let p = veh.mass_props(t, &[true]);
+            (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m[(0, 0)]
+        };
+        let h = 1e-4;
+        let ic_dot = (ic(t + h) - ic(t - h)) / (2.0 * h);
+        let mdot = -mm.motor.curve.thrust_n(t) / mm.motor.exhaust_velocity_m_s();
+        let p = veh.mass_props(t, &[true]);
+        let l = (mm.nozzle() - p.r).norm();
+        let re = mm.motor.nozzle_exit_radius_m;
+        let expected = (mdot * (0.25 * re * re + l * l) - ic_dot) * w / ic(t);
+        assert!(((wdot - expected) / expected).abs() < 1e-6, "ω̇ {wdot:e}, classical {expected:e}");
+        // The jet damps more than the falling inertia undamps: the rate decays.
+        assert!(wdot < 0.0);
+    }
+
+    /// The mass rate from the central differences equals the motor's −F/c to 1e-6 relative, in
+    /// the middle of an interval and where the stencil is clipped by the interval's end (the
+    /// mass is quadratic in t on a linear thrust segment, so the differences are exact but for
+    /// rounding, ~1e-12 kg / 1e-4 s).
+    #[test]
+    fn mass_rate_equals_minus_thrust_over_exhaust_velocity() {
+        let sim = vacuum_sim(9.81);
+        let veh = &sim.vehicle;
+        let c = veh.motors[0].motor.exhaust_velocity_m_s();
+        for (t, interval) in
+            [(1.0, (0.5, 2.5)), (0.5 - 5e-5, (0.05, 0.5)), (0.5, (0.05, 0.5)), (0.05 + 1e-6, (0.05, 0.5))]
+        {
+            let ms = veh.mass_state(t, interval, &[true], true);
+            let expected = -veh.motors[0].motor.curve.thrust_n(t) / c;
+            assert!(((ms.mdot - expected) / expected).abs() < 1e-6, "t = {t}: ṁ {} vs −F/c {expected}", ms.mdot);
+        }
+        let (mk, _) = veh.motor_rates(0, 0.5, (0.05, 0.5), true);
+        assert!(((mk + veh.motors[0].motor.curve.thrust_n(0.5) / c) / mk).abs() < 1e-6);
+    }
+
+    /// Under a canopy, the inner stages' short path (the frozen attitude's offset, no sample)
+    /// gives the general path's derivative bit for bit, on a WGS84 Earth with wind, at a tilted
+    /// attitude and a few states.
+    #[test]
+    fn regress_descent_short_path_is_the_general_one() {
+        let site = crate::earth::Geodetic { lat_rad: 0.57, lon_rad: -1.86, h_m: 1400.0 };
+        let earth = Earth::new(site, 0.0, crate::earth::EarthModel::Wgs84 { rotating: true }).unwrap();
+        let env =
+            Environment { earth, atmosphere: Atmosphere::Isa1976, wind: Wind::Constant(Vec3::new(3.0, -1.5, 0.0)) };
+        let sim = Simulation::new(vehicle(no_aero(), true), env, fixtures::rail());
+        let mut c = ctx(&sim, Phase::Descent, (10.0, 20.0));
+        c.chutes.cd_s_m2 = 1.3;
+        c.fixed_mass = Some(sim.vehicle.mass_props(15.0, &[false]));
+        let q = Attitude::from_rail(1.2, 0.4).wxyz();
+        for (i, (pos, vel)) in [([10.0, -20.0, 800.0], [3.0, 1.0, -12.0]), ([-400.0, 900.0, 50.0], [0.5, -2.0, -5.5])]
+            .into_iter()
+            .enumerate()
+        {
+            let y = [pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], q[0], q[1], q[2], q[3], 0.0, 0.0, 0.0];
+            let (mut general, mut short) = ([0.0; N], [0.0; N]);
+            c.descent_offset = None;
+            c.deriv(15.0, &y, &mut general).unwrap();
+            c.descent_offset = Some(attitude_matrix(&y).apply(&c.fixed_mass.unwrap().r));
+            c.deriv(15.0, &y, &mut short).unwrap();
+            assert_eq!(general.map(f64::to_bits), short.map(f64::to_bits), "state {i}");
+        }
+    }
+
+    /// The per-motor rates the mass state hands the derivative are `motor_rates`' own, bit for
+    /// bit: in the middle of an interval, where the stencil is clipped by either end, on an
+    /// interval too short for differences, and with the motor not burning (zero).
+    #[test]
+    fn regress_shared_stencil_gives_motor_rates_exactly() {
+        let sim = vacuum_sim(9.81);
+        let veh = &sim.vehicle;
+        let dry = veh.dry_moments();
+        for (t, interval, burning) in [
+            (1.0, (0.5, 2.5), true),
+            (0.5 - 5e-5, (0.05, 0.5), true),
+            (0.05 + 1e-6, (0.05, 0.5), true),
+            (0.3, (0.3, 0.3 + 1e-5), true),
+            (1.0, (0.5, 2.5), false),
+        ] {
+            let mut rates = [(f64::NAN, f64::NAN); 4];
+            veh.mass_state_on(&dry, t, interval, &[burning], burning, &mut rates);
+            let (a, b) = if burning { veh.motor_rates(0, t, interval, true) } else { (0.0, 0.0) };
+            assert_eq!(
+                (rates[0].0.to_bits(), rates[0].1.to_bits()),
+                (a.to_bits(), b.to_bits()),
+                "t = {t}, interval {interval:?}"
+            );
+        }
+    }
+
+    /// On the rail at 60°, Coulomb friction μ = 0.3 on the reaction m g cos E removes exactly
+    /// μ g cos E from the acceleration along the rail (no air force: the reaction is the weight's
+    /// part across the rail alone).
+    #[test]
+    fn rail_friction_removes_mu_g_cos_e() {
+        let mut sim = vacuum_sim(9.81);
+        sim.rail.elevation_rad = 60f64.to_radians();
+        let mut y = sim.pad_state();
+        y[3] = 1.0;
+        let a0 = ctx(&sim, Phase::Rail, (0.5, 2.5)).eval(1.0, &y).unwrap().s.a_o.dot(&sim.rail_axis());
+        sim.rail.friction = 0.3;
+        let a1 = ctx(&sim, Phase::Rail, (0.5, 2.5)).eval(1.0, &y).unwrap().s.a_o.dot(&sim.rail_axis());
+        let expected = 0.3 * 9.81 * 60f64.to_radians().cos();
+        assert!((a0 - a1 - expected).abs() < 1e-12, "friction took {} m/s², expected {expected}", a0 - a1);
+    }
+}

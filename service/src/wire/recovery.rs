@@ -1,0 +1,83 @@
+//! Parachutes on the wire: each one's drag area, trigger and lag, checked into the engine's
+//! `Parachute`s.
+
+use hpr_engine::sim::{Parachute, Trigger};
+use serde::{Deserialize, Serialize};
+
+use super::{err, non_negative, positive, FieldError};
+
+/// A parachute.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ParachuteSpec {
+    /// Name.
+    pub name: String,
+    /// C_D·S, m².
+    pub cd_s_m2: f64,
+    /// What opens it.
+    pub trigger: TriggerSpec,
+    /// Trigger to open, s.
+    #[serde(default)]
+    pub lag_s: f64,
+}
+
+/// Parachute triggers.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum TriggerSpec {
+    /// At apogee.
+    Apogee,
+    /// Coming down through this height above the pad, m.
+    HeightM(f64),
+    /// At this flight time, s.
+    TimeS(f64),
+    /// At a delay after the first event of a kind: `liftoff`, `rail_exit`, `burnout`,
+    /// `apogee` or `parachute_open`.
+    AfterEvent {
+        /// The event's name.
+        event: String,
+        /// Delay, s.
+        delay_s: f64,
+    },
+    /// After another parachute (by index) opens.
+    AfterParachute {
+        /// Index in `parachutes`.
+        index: usize,
+        /// Delay, s.
+        delay_s: f64,
+    },
+}
+
+/// Checks the parachutes and builds them (an `after_parachute` trigger must name another one).
+pub(super) fn build(chutes: &[ParachuteSpec]) -> Result<Vec<Parachute>, FieldError> {
+    let mut parachutes = Vec::new();
+    for (i, c) in chutes.iter().enumerate() {
+        let p = format!("parachutes[{i}]");
+        let trigger = match &c.trigger {
+            TriggerSpec::Apogee => Trigger::Apogee,
+            TriggerSpec::HeightM(h) => Trigger::HeightOnDescent(non_negative(&format!("{p}.trigger.height_m"), *h)?),
+            TriggerSpec::TimeS(t) => Trigger::Time(non_negative(&format!("{p}.trigger.time_s"), *t)?),
+            TriggerSpec::AfterEvent { event, delay_s } => Trigger::AfterEvent {
+                event: event.clone(),
+                delay_s: non_negative(&format!("{p}.trigger.after_event.delay_s"), *delay_s)?,
+            },
+            TriggerSpec::AfterParachute { index, delay_s } => {
+                if *index >= chutes.len() || *index == i {
+                    return Err(err(format!("{p}.trigger.after_parachute.index"), "must name another parachute"));
+                }
+                Trigger::AfterParachute {
+                    index: *index,
+                    delay_s: non_negative(&format!("{p}.trigger.after_parachute.delay_s"), *delay_s)?,
+                }
+            }
+        };
+        parachutes.push(Parachute {
+            name: c.name.clone(),
+            cd_s_m2: positive(&format!("{p}.cd_s_m2"), c.cd_s_m2)?,
+            trigger,
+            lag_s: non_negative(&format!("{p}.lag_s"), c.lag_s)?,
+        });
+    }
+
+    Ok(parachutes)
+}
