@@ -653,25 +653,69 @@ components:
         message:
           type: string
           description: What failed.
+    EventDetail:
+      oneOf:
+      - type: object
+        description: A burnout's motor.
+        required:
+        - motor
+        properties:
+          motor:
+            type: integer
+            description: Index in `motors`.
+            minimum: 0
+      - type: object
+        description: A parachute's trigger or opening.
+        required:
+        - parachute
+        properties:
+          parachute:
+            type: integer
+            description: Index in `parachutes`.
+            minimum: 0
+      - type: object
+        description: A user event's name.
+        required:
+        - name
+        properties:
+          name:
+            type: string
+            description: Its name.
+      description: Which motor, parachute or user event an event is about.
+    EventHead:
+      type: object
+      description: An event's name and detail (the line carries the sample's [`Row`] fields after them).
+      required:
+      - event
+      properties:
+        detail:
+          oneOf:
+          - $ref: '#/components/schemas/EventDetail'
+            description: The motor, parachute or name, for the events that have one.
+          - type: 'null'
+        event:
+          $ref: '#/components/schemas/EventName'
+          description: What happened.
+    EventName:
+      type: string
+      description: What happened at an event.
+      enum:
+      - liftoff
+      - rail_exit
+      - stall
+      - burnout
+      - apogee
+      - parachute_trigger
+      - parachute_open
+      - user
+      - ground_hit
     EventSchema:
       allOf:
-      - $ref: '#/components/schemas/SampleSchema'
+      - $ref: '#/components/schemas/EventHead'
+        description: The event.
+      - $ref: '#/components/schemas/Row'
         description: The sample.
-      - type: object
-        required:
-        - event
-        properties:
-          detail:
-            type:
-            - object
-            - 'null'
-            description: '`{"motor": i}`, `{"parachute": i}` or `{"name": s}` for the events that have one.'
-          event:
-            type: string
-            description: |-
-              `liftoff`, `rail_exit`, `stall`, `burnout`, `apogee`, `parachute_trigger`,
-              `parachute_open`, `user`, `ground_hit`.
-      description: 'An event line: what happened and the sample at its time.'
+      description: 'An event line: what happened, then the sample at its time (a row''s fields).'
     ExampleInfo:
       type: object
       description: An embedded example's name and description.
@@ -745,6 +789,9 @@ components:
           description: |-
             Which fields a row line keeps (all when absent; `type` always). Event lines and the
             summary keep all theirs.
+        format:
+          $ref: '#/components/schemas/Format'
+          description: How the flight is written (default `ndjson`).
         rows_every_s:
           type: number
           format: double
@@ -788,7 +835,7 @@ components:
               - event
         description: An event.
       - allOf:
-        - $ref: '#/components/schemas/SampleSchema'
+        - $ref: '#/components/schemas/Row'
           description: A row.
         - type: object
           required:
@@ -800,7 +847,7 @@ components:
               - row
         description: A row.
       - allOf:
-        - $ref: '#/components/schemas/SummarySchema'
+        - $ref: '#/components/schemas/Summary'
           description: The last line of a flight that ran.
         - type: object
           required:
@@ -824,6 +871,11 @@ components:
               - error
         description: The last line of a stream that failed.
       description: One line of a flight's stream, told by its `type`.
+    Format:
+      type: string
+      description: How a flight or a sweep is written.
+      enum:
+      - ndjson
     GrainsSpec:
       type: object
       description: Grain data (RocketPy `SolidMotor`).
@@ -1247,6 +1299,14 @@ components:
             description: Uniform draws.
           - type: 'null'
       additionalProperties: false
+    Phase:
+      type: string
+      description: The phase of the flight.
+      enum:
+      - pad
+      - rail
+      - free
+      - descent
     ProgressLine:
       type: object
       description: A progress line.
@@ -1301,52 +1361,11 @@ components:
           format: double
           description: 'Reference diameter, m (default: the largest body diameter).'
       additionalProperties: false
-    RunFailure:
+    Row:
       type: object
-      description: Why a run failed.
-      required:
-      - cause
-      - message
-      properties:
-        cause:
-          type: string
-          description: A short name of the cause, the key of the aggregate's `failed.by_cause`.
-        message:
-          type: string
-          description: What went wrong.
-    RunSchema:
-      type: object
-      description: One run of a sweep.
-      required:
-      - index
-      - sampled
-      properties:
-        error:
-          oneOf:
-          - $ref: '#/components/schemas/RunFailure'
-            description: Why it failed, when it did.
-          - type: 'null'
-        index:
-          type: integer
-          format: int64
-          description: Run index, from 0.
-          minimum: 0
-        sampled:
-          type: object
-          description: Dispersion key → the value this run used (for `wind.*`, the draw as applied).
-          additionalProperties:
-            type: number
-            format: double
-          propertyNames:
-            type: string
-        summary:
-          oneOf:
-          - $ref: '#/components/schemas/SummarySchema'
-            description: The run's summary, when it flew.
-          - type: 'null'
-    SampleSchema:
-      type: object
-      description: Position, velocity, attitude and loads at one instant (a row, or an event's sample).
+      description: |-
+        Position, velocity, attitude and loads at one instant (a row, or an event's sample): SI,
+        the centre of mass from the pad in the launch frame (east, north, up).
       required:
       - t_s
       - phase
@@ -1395,11 +1414,11 @@ components:
         latitude_deg:
           type: number
           format: double
-          description: Geodetic latitude, degrees.
+          description: Geodetic latitude (WGS84), degrees.
         longitude_deg:
           type: number
           format: double
-          description: Longitude, degrees east.
+          description: Longitude (WGS84), degrees east.
         mach:
           type: number
           format: double
@@ -1419,8 +1438,8 @@ components:
             format: double
           description: Body rates, rad/s.
         phase:
-          type: string
-          description: '`pad`, `rail`, `free` or `descent`.'
+          $ref: '#/components/schemas/Phase'
+          description: The phase.
         q_pa:
           type: number
           format: double
@@ -1459,6 +1478,49 @@ components:
           type: number
           format: double
           description: Velocity up, m/s.
+    RunFailure:
+      type: object
+      description: Why a run failed.
+      required:
+      - cause
+      - message
+      properties:
+        cause:
+          type: string
+          description: A short name of the cause, the key of the aggregate's `failed.by_cause`.
+        message:
+          type: string
+          description: What went wrong.
+    RunSchema:
+      type: object
+      description: One run of a sweep.
+      required:
+      - index
+      - sampled
+      properties:
+        error:
+          oneOf:
+          - $ref: '#/components/schemas/RunFailure'
+            description: Why it failed, when it did.
+          - type: 'null'
+        index:
+          type: integer
+          format: int64
+          description: Run index, from 0.
+          minimum: 0
+        sampled:
+          type: object
+          description: Dispersion key → the value this run used (for `wind.*`, the draw as applied).
+          additionalProperties:
+            type: number
+            format: double
+          propertyNames:
+            type: string
+        summary:
+          oneOf:
+          - $ref: '#/components/schemas/Summary'
+            description: The run's summary, when it flew.
+          - type: 'null'
     Scale:
       type: string
       description: How a draw `d` changes a field's value `x`.
@@ -1535,9 +1597,12 @@ components:
           - 'null'
           format: double
           description: Sample standard deviation (n − 1).
-    SummarySchema:
+    Summary:
       type: object
-      description: A flight's summary (the fields of `hpr fly --format summary`).
+      description: |-
+        A flight's whole-flight numbers (the last line of `POST /flights`, each sweep run's
+        summary, `hpr fly --format summary`). Speeds and accelerations are of the centre of dry
+        mass; heights of the centre of mass above the pad's ellipsoidal height.
       required:
       - termination
       - max_speed_m_s
@@ -1593,7 +1658,7 @@ components:
           - number
           - 'null'
           format: double
-          description: Ground contact, s.
+          description: Time of ground contact, s.
         landing_east_m:
           type:
           - number
@@ -1613,7 +1678,7 @@ components:
         max_accel_powered_m_s2:
           type: number
           format: double
-          description: Largest acceleration under power, m/s².
+          description: Largest acceleration while a motor burns, m/s².
         max_mach:
           type: number
           format: double
@@ -1646,12 +1711,15 @@ components:
           description: Accepted steps.
           minimum: 0
         termination:
-          type: string
-          description: 'How it ended: `ground_hit`, `no_liftoff`, `stalled_on_rail`, `time_cap`, `step_limit`.'
+          $ref: '#/components/schemas/Termination'
+          description: How it ended.
     SweepOutput:
       type: object
       description: What a sweep's stream carries.
       properties:
+        format:
+          $ref: '#/components/schemas/Format'
+          description: How the sweep is written (default `ndjson`).
         progress_every:
           type: integer
           format: int64
@@ -1753,6 +1821,15 @@ components:
               - error
         description: The last line of a stream that failed.
       description: One line of a sweep's stream, told by its `type`.
+    Termination:
+      type: string
+      description: How a flight ended.
+      enum:
+      - ground_hit
+      - no_liftoff
+      - stalled_on_rail
+      - time_cap
+      - step_limit
     ThrustSpec:
       oneOf:
       - type: object

@@ -15,10 +15,10 @@ use crate::recorder::{Event, EventKind, Phase, Recorder, RecorderStop, Sample, T
 use crate::sim::{Outcome, Simulation};
 
 /// The numbers of a whole flight.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
-    /// How it ended.
-    pub termination: String,
+    /// How it ended (until [`SummaryRecorder::finish`], `GroundHit`).
+    pub termination: Termination,
     /// Apogee of the centre of mass above the launch site, m.
     pub apogee_agl_m: Option<f64>,
     /// Time of apogee, s.
@@ -56,6 +56,33 @@ pub struct Summary {
     pub steps: u64,
     /// Derivative evaluations.
     pub evaluations: u64,
+}
+
+impl Summary {
+    /// A summary of nothing yet: no events, zero maxima.
+    fn empty() -> Self {
+        Summary {
+            termination: Termination::GroundHit,
+            apogee_agl_m: None,
+            apogee_time_s: None,
+            apogee_east_m: None,
+            apogee_north_m: None,
+            max_speed_m_s: 0.0,
+            max_mach: 0.0,
+            max_accel_m_s2: 0.0,
+            max_accel_powered_m_s2: 0.0,
+            rail_exit_time_s: None,
+            rail_exit_speed_m_s: None,
+            burnout_time_s: None,
+            impact_time_s: None,
+            impact_speed_m_s: None,
+            landing_east_m: None,
+            landing_north_m: None,
+            static_margin_cal: None,
+            steps: 0,
+            evaluations: 0,
+        }
+    }
 }
 
 /// Watches a flight and builds its [`Summary`], passing everything on to `inner`.
@@ -107,7 +134,7 @@ impl<'a> SummaryRecorder<'a> {
             site_h_m: sim.env.earth.site().h_m,
             powered: (first_ignition, sim.vehicle.last_burnout_s()),
             prev: None,
-            summary: Summary::default(),
+            summary: Summary::empty(),
         }
     }
 
@@ -126,7 +153,7 @@ impl<'a> SummaryRecorder<'a> {
 
     /// Completes the summary with the outcome.
     pub fn finish(mut self, sim: &Simulation, out: &Outcome) -> Summary {
-        self.summary.termination = out.termination.name().to_string();
+        self.summary.termination = out.termination;
         self.summary.steps = out.steps;
         self.summary.evaluations = out.evaluations;
         if out.termination != Termination::GroundHit {

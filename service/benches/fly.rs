@@ -14,20 +14,25 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hpr_engine::recorder::Discard;
+use hpr_service::output::{FieldMask, FlightContext, FlightWriter, Format};
 use hpr_service::{examples, stream};
+
+fn ndjson() -> Box<dyn FlightWriter> {
+    Format::Ndjson.flight_writer(FlightContext { mask: FieldMask::ALL })
+}
 
 fn bench_fly(c: &mut Criterion) {
     let sim = examples::flight("hpr98-l").expect("the example exists").build().expect("the example builds");
     // One flight first, so that a broken example fails here rather than inside the timing, and
     // to size the buffer of the NDJSON case.
     let mut first = Vec::new();
-    stream::fly_ndjson(&sim, Some(0.1), u64::MAX, &mut first).expect("the example flies");
+    stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(), &mut first).expect("the example flies");
 
     let mut g = c.benchmark_group("hpr98-l");
     g.bench_function("engine", |b| b.iter(|| sim.run(&mut Discard).unwrap()));
     g.bench_function("summary", |b| {
         b.iter(|| {
-            stream::fly(&sim, None, u64::MAX, |line| {
+            stream::fly(&sim, None, u64::MAX, &mut *ndjson(), |line| {
                 black_box(line);
                 Ok(())
             })
@@ -37,7 +42,7 @@ fn bench_fly(c: &mut Criterion) {
     g.bench_function("ndjson_rows_0.1s", |b| {
         b.iter(|| {
             let mut out = Vec::with_capacity(first.len());
-            stream::fly_ndjson(&sim, Some(0.1), u64::MAX, &mut out).unwrap();
+            stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(), &mut out).unwrap();
             out
         })
     });

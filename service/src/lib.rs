@@ -4,6 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod examples;
+pub mod output;
 pub mod request;
 pub mod server;
 pub mod stream;

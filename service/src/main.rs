@@ -84,8 +84,9 @@ fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> R
     let mut out = BufWriter::new(stdout.lock());
     let total = plan.runs;
     let t0 = std::time::Instant::now();
-    let result = run_sweep(&plan, &pool, batch, &|| false, &NoHooks, |chunk, done| {
-        out.write_all(chunk.as_bytes()).map_err(|e| format!("output: {e}"))?;
+    let mut writer = plan.format().sweep_writer();
+    let result = run_sweep(&plan, &pool, batch, &|| false, &NoHooks, &mut *writer, |chunk, done| {
+        out.write_all(&chunk).map_err(|e| format!("output: {e}"))?;
         if bar {
             const W: u64 = 30;
             let filled = (done * W / total.max(1)) as usize;
@@ -101,15 +102,8 @@ fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> R
     if bar {
         eprintln!();
     }
-    match result {
-        Ok(_) => out.flush().map_err(|e| e.to_string()),
-        Err(e) => {
-            let msg = format!("sweep failed: {e}");
-            writeln!(out, "{}", stream::error_line(&msg)).ok();
-            out.flush().ok();
-            Err(msg)
-        }
-    }
+    out.flush().map_err(|e| e.to_string())?;
+    result.map(|_| ()).map_err(|e| format!("sweep failed: {e}"))
 }
 
 fn serve(settings: hpr_service::server::Settings) -> Result<(), String> {
@@ -187,19 +181,15 @@ fn run(cli: Cli) -> Result<(), String> {
             let stdout = std::io::stdout();
             let mut out = BufWriter::new(stdout.lock());
             if format == Format::Summary {
-                let summary =
-                    stream::fly(&sim, None, max_rows, |_| Ok(())).map_err(|e| format!("flight failed: {e}"))?;
+                let summary = stream::summary(&sim).map_err(|e| format!("flight failed: {e}"))?;
                 let text = serde_json::to_string_pretty(&summary).expect("numbers serialize");
                 writeln!(out, "{text}").map_err(|e| e.to_string())?;
             } else {
-                match stream::fly_ndjson(&sim, rows, max_rows, &mut out) {
-                    Ok(_) => {}
-                    Err(e) => {
-                        let msg = format!("flight failed: {e}");
-                        writeln!(out, "{}", stream::error_line(&msg)).ok();
-                        out.flush().ok();
-                        return Err(msg);
-                    }
+                let ctx = hpr_service::output::FlightContext { mask: hpr_service::output::FieldMask::ALL };
+                let mut writer = hpr_service::output::Format::Ndjson.flight_writer(ctx);
+                if let Err(e) = stream::fly_to(&sim, rows, max_rows, &mut *writer, &mut out) {
+                    out.flush().ok();
+                    return Err(format!("flight failed: {e}"));
                 }
             }
             out.flush().map_err(|e| e.to_string())

@@ -6,12 +6,11 @@
 use std::collections::BTreeMap;
 
 use hpr_engine::sim::Simulation;
-use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Serialize};
-use serde_json::value::RawValue;
 use serde_json::Value;
 
 use crate::examples;
+use crate::output::{FieldMask, FlightContext, Format, Record, Row};
 use crate::wire::{FieldError, Flight};
 
 /// Why a request body was refused.
@@ -86,31 +85,6 @@ impl FlightLimits {
     }
 }
 
-/// The fields a row line carries, in order (after `"type"`).
-pub const ROW_FIELDS: &[&str] = &[
-    "t_s",
-    "phase",
-    "east_m",
-    "north_m",
-    "up_m",
-    "height_agl_m",
-    "latitude_deg",
-    "longitude_deg",
-    "v_east_m_s",
-    "v_north_m_s",
-    "v_up_m_s",
-    "speed_m_s",
-    "q_wxyz",
-    "omega_rad_s",
-    "alpha_deg",
-    "mach",
-    "q_pa",
-    "thrust_n",
-    "mass_kg",
-    "cg_station_m",
-    "aero_force_body_n",
-];
-
 fn default_rows_every() -> f64 {
     0.1
 }
@@ -126,11 +100,14 @@ pub struct FlightOutput {
     /// summary keep all theirs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fields: Option<Vec<String>>,
+    /// How the flight is written (default `ndjson`).
+    #[serde(default)]
+    pub format: Format,
 }
 
 impl Default for FlightOutput {
     fn default() -> Self {
-        Self { rows_every_s: default_rows_every(), fields: None }
+        Self { rows_every_s: default_rows_every(), fields: None, format: Format::default() }
     }
 }
 
@@ -139,17 +116,21 @@ impl FlightOutput {
         if !(self.rows_every_s >= 0.0 && self.rows_every_s.is_finite()) {
             return Err(err(format!("{path}.rows_every_s"), "must be a finite number of seconds, 0 for none"));
         }
-        if let Some(fields) = &self.fields {
-            for (i, f) in fields.iter().enumerate() {
-                if !ROW_FIELDS.contains(&f.as_str()) {
-                    return Err(err(
-                        format!("{path}.fields[{i}]"),
-                        format!("no row field {f:?}; the fields are {}", ROW_FIELDS.join(", ")),
-                    ));
-                }
-            }
-        }
+        self.mask(path)?;
         Ok(())
+    }
+
+    /// The row fields to write.
+    pub fn mask(&self, path: &str) -> Result<FieldMask, FieldError> {
+        match &self.fields {
+            None => Ok(FieldMask::ALL),
+            Some(fields) => FieldMask::of::<Row>(fields).map_err(|i| {
+                err(
+                    format!("{path}.fields[{i}]"),
+                    format!("no row field {:?}; the fields are {}", fields[i], Row::FIELDS.join(", ")),
+                )
+            }),
+        }
     }
 
     /// The row interval for the engine: None for no rows.
@@ -185,10 +166,19 @@ pub struct CheckedFlight {
     pub sim: Simulation,
     /// Row interval, s (None: no rows).
     pub rows_every_s: Option<f64>,
-    /// Row fields to keep (None: all).
-    pub fields: Option<Vec<String>>,
+    /// The row fields to write.
+    pub mask: FieldMask,
+    /// The format.
+    pub format: Format,
     /// Most rows.
     pub max_rows: u64,
+}
+
+impl CheckedFlight {
+    /// What the flight's writer is told before it starts.
+    pub fn context(&self) -> FlightContext {
+        FlightContext { mask: self.mask }
+    }
 }
 
 /// Sets `value` at `pointer` in `doc`: replaces an existing value, or adds a key to an
@@ -276,89 +266,16 @@ impl FlightRequest {
         Ok(CheckedFlight {
             sim,
             rows_every_s: self.output.rows(),
-            fields: self.output.fields.clone(),
+            mask: self.output.mask("output")?,
+            format: self.output.format,
             max_rows: limits.max_rows,
         })
     }
 }
 
-/// The keys and raw values of a JSON object, in their order.
-struct OrderedObject<'a>(Vec<(String, &'a RawValue)>);
-
-impl<'de: 'a, 'a> Deserialize<'de> for OrderedObject<'a> {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V<'a>(core::marker::PhantomData<&'a ()>);
-        impl<'de: 'a, 'a> Visitor<'de> for V<'a> {
-            type Value = OrderedObject<'a>;
-            fn expecting(&self, f: &mut core::fmt::Formatter) -> core::fmt::Result {
-                f.write_str("a JSON object")
-            }
-            fn visit_map<M: MapAccess<'de>>(self, mut m: M) -> Result<Self::Value, M::Error> {
-                let mut out = Vec::new();
-                while let Some((k, v)) = m.next_entry::<String, &'de RawValue>()? {
-                    out.push((k, v));
-                }
-                Ok(OrderedObject(out))
-            }
-        }
-        d.deserialize_map(V(Default::default()))
-    }
-}
-
-/// Keeps only `type` and the listed fields of a row line, in the line's order and with the
-/// numbers' text untouched; other lines pass as they are.
-pub fn filter_row(line: String, fields: Option<&[String]>) -> String {
-    let Some(fields) = fields else { return line };
-    if !line.starts_with(r#"{"type":"row""#) {
-        return line;
-    }
-    let Ok(obj) = serde_json::from_str::<OrderedObject>(&line) else { return line };
-    let mut out = String::with_capacity(line.len());
-    out.push('{');
-    let mut first = true;
-    for (k, v) in &obj.0 {
-        if k == "type" || fields.iter().any(|f| f == k) {
-            if !first {
-                out.push(',');
-            }
-            first = false;
-            out.push_str(&serde_json::to_string(k).expect("strings serialize"));
-            out.push(':');
-            out.push_str(v.get());
-        }
-    }
-    out.push('}');
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A row filtered to two fields keeps `type` and those, in the line's order.
-    #[test]
-    fn regress_filter_row_keeps_order_and_text() {
-        let line = r#"{"type":"row","t_s":0.1,"phase":"rail","mach":1.0000000000000002}"#.to_string();
-        let f = vec!["mach".to_string(), "t_s".to_string()];
-        assert_eq!(filter_row(line, Some(&f)), r#"{"type":"row","t_s":0.1,"mach":1.0000000000000002}"#);
-    }
-
-    /// The listed row fields are those a real row carries, in its order.
-    #[test]
-    fn regress_row_fields_match_a_row() {
-        let sim = examples::flight("hpr54-j").unwrap().build().unwrap();
-        let mut first = None;
-        let _ = crate::stream::fly(&sim, Some(1.0), 10, |l| {
-            if first.is_none() && l.starts_with(r#"{"type":"row""#) {
-                first = Some(l);
-            }
-            Ok(())
-        });
-        let line = first.expect("a row");
-        let obj: OrderedObject = serde_json::from_str(&line).unwrap();
-        let keys: Vec<&str> = obj.0.iter().map(|(k, _)| k.as_str()).skip(1).collect();
-        assert_eq!(keys, ROW_FIELDS);
-    }
 
     /// Malformed JSON and a wrong value are told apart, the latter with its path.
     #[test]

@@ -18,13 +18,15 @@ use hpr_engine::earth::Earth;
 use hpr_engine::frames::{Launch, Vec3};
 use hpr_engine::recorder::{Recorder, RecorderStop, Sample};
 use hpr_engine::sim::{SimError, Simulation};
-use hpr_engine::summary::{Summary, SummaryRecorder};
+use hpr_engine::summary::SummaryRecorder;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+pub use crate::output::{AggregateLine, Ellipse, Failed, Landing, ProgressLine, RunFailure, RunOutcome, Stats};
+use crate::output::{Format, Summary, SweepWriter};
 use crate::request::{build_flight_with_tolerance, flight_from_value, resolve_flight, FlightLimits};
 use crate::wire::{FieldError, Flight, SWEEP_TOLERANCE};
 
@@ -43,11 +45,14 @@ pub struct SweepOutput {
     /// A progress line after every this many runs (and after the last). Default 100.
     #[serde(default = "default_progress_every")]
     pub progress_every: u64,
+    /// How the sweep is written (default `ndjson`).
+    #[serde(default)]
+    pub format: Format,
 }
 
 impl Default for SweepOutput {
     fn default() -> Self {
-        Self { progress_every: default_progress_every() }
+        Self { progress_every: default_progress_every(), format: Format::default() }
     }
 }
 
@@ -189,6 +194,7 @@ pub struct SweepPlan {
     pub runs: u64,
     seed: u64,
     progress_every: u64,
+    format: Format,
     limits: FlightLimits,
 }
 
@@ -287,6 +293,7 @@ impl SweepRequest {
             runs: self.runs,
             seed: self.seed,
             progress_every: self.output.progress_every,
+            format: self.output.format,
             limits: limits.flight,
         })
     }
@@ -351,26 +358,6 @@ fn scaled(x: f64, d: f64, scale: Scale) -> f64 {
     }
 }
 
-/// Why a run failed.
-#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct RunFailure {
-    /// A short name of the cause, the key of the aggregate's `failed.by_cause`.
-    pub cause: &'static str,
-    /// What went wrong.
-    pub message: String,
-}
-
-/// One run's result.
-#[derive(Clone, Debug)]
-pub struct RunOutcome {
-    /// Index.
-    pub index: u64,
-    /// Dispersion key → the value the run used (for `wind.*`, the draw as applied).
-    pub sampled: BTreeMap<String, f64>,
-    /// The summary or the failure.
-    pub result: Result<Summary, RunFailure>,
-}
-
 /// Stops a flight at its next step once `cancel` says so.
 struct Watch<'a> {
     cancel: &'a (dyn Fn() -> bool + Sync),
@@ -424,6 +411,17 @@ fn set_wind(doc: &mut Value, east: bool, d: f64, scale: Scale) {
 }
 
 impl SweepPlan {
+    /// The format the request asked for.
+    pub fn format(&self) -> Format {
+        self.format
+    }
+
+    /// The same plan written in another format (the CLI's `--format`).
+    pub fn with_format(mut self, format: Format) -> Self {
+        self.format = format;
+        self
+    }
+
     /// The unperturbed simulation.
     pub fn base(&self) -> &Simulation {
         &self.base
@@ -471,62 +469,10 @@ impl SweepPlan {
         let mut watch = Watch { cancel };
         let mut rec = SummaryRecorder::new(sim, &mut watch);
         match sim.run(&mut rec) {
-            Ok(out) => Ok(rec.finish(sim, &out)),
+            Ok(out) => Ok(Summary::from(&rec.finish(sim, &out))),
             Err(e) => Err(RunFailure { cause: cause_of(&e), message: e.to_string() }),
         }
     }
-}
-
-#[derive(Serialize)]
-struct RunLine<'a> {
-    r#type: &'static str,
-    index: u64,
-    sampled: &'a BTreeMap<String, f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    summary: Option<&'a Summary>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    error: Option<&'a RunFailure>,
-}
-
-/// Encodes a run line (without the newline).
-pub fn run_line(r: &RunOutcome) -> String {
-    let (summary, error) = match &r.result {
-        Ok(s) => (Some(s), None),
-        Err(e) => (None, Some(e)),
-    };
-    serde_json::to_string(&RunLine { r#type: "run", index: r.index, sampled: &r.sampled, summary, error })
-        .expect("numbers serialize")
-}
-
-/// A progress line.
-#[derive(Serialize, utoipa::ToSchema)]
-pub struct ProgressLine {
-    /// Always `progress`.
-    pub r#type: &'static str,
-    /// Runs done.
-    pub done: u64,
-    /// Runs in the sweep.
-    pub total: u64,
-    /// Runs failed so far.
-    pub failed: u64,
-}
-
-/// Statistics of one quantity over the runs that have it.
-#[derive(Serialize, Debug, Clone, PartialEq, utoipa::ToSchema)]
-pub struct Stats {
-    /// Runs with a value.
-    pub count: u64,
-    /// Mean.
-    pub mean: Option<f64>,
-    /// Sample standard deviation (n − 1).
-    pub std: Option<f64>,
-    /// Smallest.
-    pub min: Option<f64>,
-    /// Largest.
-    pub max: Option<f64>,
-    /// Percentiles p1, p5, p10, p25, p50, p75, p90, p95, p99 (Hyndman and Fan 1996, type 7).
-    #[schema(value_type = Object)]
-    pub percentiles: BTreeMap<String, Option<f64>>,
 }
 
 const PERCENTILES: &[(&str, f64)] = &[
@@ -568,74 +514,6 @@ pub fn stats(xs: &[f64]) -> Stats {
     Stats { count: n as u64, mean: Some(mean), std, min: Some(sorted[0]), max: Some(sorted[n - 1]), percentiles }
 }
 
-/// One k-sigma landing ellipse.
-#[derive(Serialize, Debug, Clone, PartialEq, utoipa::ToSchema)]
-pub struct Ellipse {
-    /// k.
-    pub sigma: u32,
-    /// The probability a 2-D normal landing falls inside: 1 − exp(−k²/2).
-    pub probability: f64,
-    /// Semi-major axis, m.
-    pub semi_major_m: f64,
-    /// Semi-minor axis, m.
-    pub semi_minor_m: f64,
-    /// Bearing of the major axis, degrees clockwise from north, in [0, 180).
-    pub major_axis_bearing_deg: f64,
-    /// The ellipse as a closed polygon of [east, north] points from the pad, m.
-    pub east_north_m: Vec<[f64; 2]>,
-    /// The same polygon as [latitude, longitude], degrees (heights ignored).
-    pub lat_lon_deg: Vec<[f64; 2]>,
-}
-
-/// The landing points' statistics.
-#[derive(Serialize, Debug, Clone, PartialEq, utoipa::ToSchema)]
-pub struct Landing {
-    /// Runs that landed.
-    pub count: u64,
-    /// East of the pad, m.
-    pub east_m: Stats,
-    /// North of the pad, m.
-    pub north_m: Stats,
-    /// Sample covariance of (east, north), m²: [[ee, en], [en, nn]].
-    pub covariance_m2: Option<[[f64; 2]; 2]>,
-    /// The 1σ, 2σ and 3σ ellipses (none with fewer than two landings).
-    pub ellipses: Vec<Ellipse>,
-}
-
-/// Failed runs.
-#[derive(Serialize, Debug, Clone, PartialEq, utoipa::ToSchema)]
-pub struct Failed {
-    /// All failed runs.
-    pub total: u64,
-    /// By cause.
-    #[schema(value_type = Object)]
-    pub by_cause: BTreeMap<String, u64>,
-}
-
-/// The last line of a sweep.
-#[derive(Serialize, Debug, Clone, PartialEq, utoipa::ToSchema)]
-pub struct AggregateLine {
-    /// Always `aggregate`.
-    pub r#type: &'static str,
-    /// Runs.
-    pub runs: u64,
-    /// Runs with a summary.
-    pub succeeded: u64,
-    /// Runs that failed.
-    pub failed: Failed,
-    /// Successful runs by termination.
-    #[schema(value_type = Object)]
-    pub terminations: BTreeMap<String, u64>,
-    /// Apogee above the pad, m.
-    pub apogee_agl_m: Stats,
-    /// Landing points.
-    pub landing: Landing,
-    /// The runs' integration tolerance (rtol = atol; `SWEEP_TOLERANCE`, 1e-6, unless the
-    /// flight's settings give one); absent for RK4.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tolerance: Option<f64>,
-}
-
 /// Accumulates the runs in index order, keeping only the few numbers the statistics need.
 #[derive(Default)]
 pub struct Aggregator {
@@ -654,7 +532,7 @@ impl Aggregator {
         self.done += 1;
         match &r.result {
             Ok(s) => {
-                *self.terminations.entry(s.termination.clone()).or_default() += 1;
+                *self.terminations.entry(s.termination.name().to_string()).or_default() += 1;
                 if let Some(a) = s.apogee_agl_m {
                     self.apogee.push(a);
                 }
@@ -770,16 +648,40 @@ pub trait RunHooks: Sync {
 pub struct NoHooks;
 impl RunHooks for NoHooks {}
 
-/// Flies the sweep on `pool` in index-ordered batches of `batch` runs, giving `sink` one chunk
-/// of NDJSON lines per batch (run lines, with progress lines where they fall) and then the
-/// aggregate line, with the number of runs done. Returns the aggregate.
+/// Flies the sweep on `pool` in index-ordered batches of `batch` runs, writing each batch's
+/// runs (with progress where it falls) through `writer` and giving `sink` the bytes with the
+/// number of runs done, then the aggregate. A sweep cancelled or refused by its sink ends with
+/// the writer's error, best effort. Returns the aggregate.
 pub fn run_sweep(
     plan: &SweepPlan,
     pool: &rayon::ThreadPool,
     batch: u64,
     cancel: &(dyn Fn() -> bool + Sync),
     hooks: &dyn RunHooks,
-    mut sink: impl FnMut(String, u64) -> Result<(), String>,
+    writer: &mut dyn SweepWriter,
+    mut sink: impl FnMut(Vec<u8>, u64) -> Result<(), String>,
+) -> Result<AggregateLine, SweepStop> {
+    let result = fly_batches(plan, pool, batch, cancel, hooks, writer, &mut sink);
+    if let Err(e) = &result {
+        let mut tail = Vec::new();
+        writer.error(&mut tail, &format!("sweep failed: {e}"));
+        let done = match e {
+            SweepStop::Cancelled { done } => *done,
+            SweepStop::Sink { .. } => 0,
+        };
+        let _ = sink(tail, done);
+    }
+    result
+}
+
+fn fly_batches(
+    plan: &SweepPlan,
+    pool: &rayon::ThreadPool,
+    batch: u64,
+    cancel: &(dyn Fn() -> bool + Sync),
+    hooks: &dyn RunHooks,
+    writer: &mut dyn SweepWriter,
+    sink: &mut impl FnMut(Vec<u8>, u64) -> Result<(), String>,
 ) -> Result<AggregateLine, SweepStop> {
     let batch = batch.max(1);
     let mut agg = Aggregator::default();
@@ -801,16 +703,14 @@ pub fn run_sweep(
         if cancel() {
             return Err(SweepStop::Cancelled { done: lo });
         }
-        let mut chunk = String::with_capacity(outcomes.len() * 700);
+        let mut chunk = Vec::with_capacity(outcomes.len() * 700);
         for r in &outcomes {
             agg.push(r);
-            chunk.push_str(&run_line(r));
-            chunk.push('\n');
+            writer.run(&mut chunk, r);
             let done = r.index + 1;
             if done % plan.progress_every == 0 || done == plan.runs {
                 let p = ProgressLine { r#type: "progress", done, total: plan.runs, failed: agg.failed_total };
-                chunk.push_str(&serde_json::to_string(&p).expect("numbers serialize"));
-                chunk.push('\n');
+                writer.progress(&mut chunk, &p);
             }
         }
         sink(chunk, hi).map_err(|reason| SweepStop::Sink { reason })?;
@@ -821,9 +721,9 @@ pub fn run_sweep(
         hpr_engine::ode::Method::DormandPrince54 { rtol, .. } => Some(rtol),
         _ => None,
     };
-    let mut text = serde_json::to_string(&line).expect("numbers serialize");
-    text.push('\n');
-    sink(text, plan.runs).map_err(|reason| SweepStop::Sink { reason })?;
+    let mut tail = Vec::new();
+    writer.aggregate(&mut tail, &line);
+    sink(tail, plan.runs).map_err(|reason| SweepStop::Sink { reason })?;
     Ok(line)
 }
 

@@ -25,9 +25,10 @@ fn regress_openapi_yaml_is_in_sync() {
 #[test]
 fn regress_summary_schema_matches_summary() {
     let doc: Value = serde_json::to_value(hpr_service::server::openapi::spec()).unwrap();
-    let props = doc["components"]["schemas"]["SummarySchema"]["properties"].as_object().unwrap();
+    let props = doc["components"]["schemas"]["Summary"]["properties"].as_object().unwrap();
     let mut schema: Vec<&String> = props.keys().collect();
-    let summary = serde_json::to_value(hpr_engine::summary::Summary::default()).unwrap();
+    let sim = hpr_service::examples::flight("hpr54-j").unwrap().build().unwrap();
+    let summary = serde_json::to_value(hpr_service::stream::summary(&sim).unwrap()).unwrap();
     let mut real: Vec<&String> = summary.as_object().unwrap().keys().collect();
     schema.sort();
     real.sort();

@@ -2,7 +2,6 @@
 //! the flight's own when it gives one (decision 0014); the aggregate says which. The looser
 //! default moves each run by far less than the sweep's own statistical error.
 
-use hpr_engine::summary::SummaryRecorder;
 use hpr_service::examples;
 use hpr_service::request::FlightLimits;
 use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
@@ -19,12 +18,14 @@ fn sweep(body: Value) -> (Vec<Value>, Value) {
     let req: SweepRequest = serde_json::from_value(body).unwrap();
     let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let mut text = String::new();
-    run_sweep(&plan, &pool, 16, &|| false, &NoHooks, |chunk, _| {
-        text.push_str(&chunk);
+    let mut text = Vec::new();
+    let mut writer = plan.format().sweep_writer();
+    run_sweep(&plan, &pool, 16, &|| false, &NoHooks, &mut *writer, |chunk, _| {
+        text.extend_from_slice(&chunk);
         Ok(())
     })
     .unwrap();
+    let text = String::from_utf8(text).unwrap();
     let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     let runs = lines.iter().filter(|l| l["type"] == "run").map(|l| l["summary"].clone()).collect();
     (runs, lines.last().unwrap().clone())
@@ -37,10 +38,7 @@ fn fly(tolerance: f64) -> Value {
     let mut flight = examples::flight("hpr98-l").unwrap();
     flight.settings.tolerance = Some(tolerance);
     let sim = flight.build().unwrap();
-    let mut sink = hpr_engine::recorder::Discard;
-    let mut rec = SummaryRecorder::new(&sim, &mut sink);
-    let out = sim.run(&mut rec).unwrap();
-    serde_json::from_str(&serde_json::to_string(&rec.finish(&sim, &out)).unwrap()).unwrap()
+    serde_json::from_str(&serde_json::to_string(&hpr_service::stream::summary(&sim).unwrap()).unwrap()).unwrap()
 }
 
 /// Undispersed runs are the example's flight: at 1e-6 with no tolerance given, and at 1e-8 when

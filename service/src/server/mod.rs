@@ -33,7 +33,7 @@ use tower_http::request_id::{MakeRequestId, PropagateRequestIdLayer, RequestId, 
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::examples;
-use crate::request::{filter_row, parse_body, FlightLimits, FlightRequest};
+use crate::request::{parse_body, FlightLimits, FlightRequest};
 use crate::stream;
 use crate::sweep::{run_sweep, RunHooks, SweepLimits, SweepRequest, SweepStop};
 use error::{ApiError, ErrorCode};
@@ -307,11 +307,6 @@ fn ndjson(rx: mpsc::Receiver<Bytes>, token: CancellationToken) -> Response {
     r
 }
 
-fn line_bytes(mut s: String) -> Bytes {
-    s.push('\n');
-    Bytes::from(s)
-}
-
 fn body_bytes(state: &AppState, body: Result<Bytes, BytesRejection>) -> Result<Bytes, ApiError> {
     body.map_err(|r| {
         if r.status() == StatusCode::PAYLOAD_TOO_LARGE {
@@ -379,18 +374,13 @@ async fn start_flight(state: &AppState, body: Result<Bytes, BytesRejection>) -> 
         let m = &inner.metrics;
         m.pool_busy.fetch_add(1, Relaxed);
         let t0 = Instant::now();
-        let fields = checked.fields.as_deref();
-        let result = stream::fly(&checked.sim, checked.rows_every_s, checked.max_rows, |line| {
+        let mut writer = checked.format.flight_writer(checked.context());
+        let result = stream::fly(&checked.sim, checked.rows_every_s, checked.max_rows, &mut *writer, |chunk| {
             if token.is_cancelled() {
                 return Err("the server is shutting down".into());
             }
-            tx.blocking_send(line_bytes(filter_row(line, fields))).map_err(|_| "the client went away".to_string())
+            tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string())
         });
-        let last = match &result {
-            Ok(s) => stream::summary_line(s),
-            Err(e) => stream::error_line(&format!("flight failed: {e}")),
-        };
-        let _ = tx.blocking_send(line_bytes(last));
         m.flight_done(t0.elapsed(), false);
         m.pool_busy.fetch_sub(1, Relaxed);
         m.flights_active.fetch_sub(1, Relaxed);
@@ -452,10 +442,16 @@ async fn start_sweep(state: &AppState, body: Result<Bytes, BytesRejection>) -> R
         let _g = span.enter();
         let t0 = Instant::now();
         let cancel = || token.is_cancelled() || tx.is_closed();
-        let result =
-            run_sweep(&plan, &inner.pool, inner.settings.sweep_batch, &cancel, &Hooks(&inner.metrics), |chunk, _| {
-                tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string())
-            });
+        let mut writer = plan.format().sweep_writer();
+        let result = run_sweep(
+            &plan,
+            &inner.pool,
+            inner.settings.sweep_batch,
+            &cancel,
+            &Hooks(&inner.metrics),
+            &mut *writer,
+            |chunk, _| tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string()),
+        );
         inner.metrics.sweeps_active.fetch_sub(1, Relaxed);
         drop(permit);
         match result {
