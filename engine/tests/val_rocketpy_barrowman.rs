@@ -21,7 +21,7 @@
 
 use hpr_engine::frames::Mat3;
 use hpr_engine::rocket::{
-    cp_station_m, Airframe, Component, FinSet, MassOverride, NoseCone, NoseShape, PartMass, Placed, Transition,
+    cp_station_m, Airframe, Component, FinSet, MassOverride, NoseCone, NoseShape, PartMass, Placed, Surface, Transition,
 };
 use serde_json::Value;
 use std::f64::consts::PI;
@@ -102,6 +102,7 @@ fn build(name: &'static str) -> Case {
                     shape,
                     length_m: num(s, "length"),
                     base_radius_m: num(s, "base_radius"),
+                    surface: Surface::default(),
                     mass: no_mass,
                 })
             }
@@ -118,23 +119,25 @@ fn build(name: &'static str) -> Case {
                         _ => per,
                     }
                 });
-                Component::FinSet(FinSet {
-                    count: s["n"].as_u64().unwrap() as u32,
-                    root_chord_m: num(s, "root_chord"),
-                    tip_chord_m: num(g, "tip_chord"),
-                    span_m: num(s, "span"),
-                    sweep_m: num(g, "sweep_length"),
-                    thickness_m: 0.0,
-                    cant_rad: num(s, "cant_angle_rad"),
-                    body_radius_m: num(s, "rocket_radius"),
-                    section_lift_slope_per_rad: slope,
-                    mass: no_mass,
-                })
+                Component::FinSet(FinSet::trapezoidal(
+                    s["n"].as_u64().unwrap() as u32,
+                    num(s, "root_chord"),
+                    num(g, "tip_chord"),
+                    num(s, "span"),
+                    num(g, "sweep_length"),
+                    0.0,
+                    num(s, "cant_angle_rad"),
+                    num(s, "rocket_radius"),
+                    slope,
+                    no_mass,
+                ))
             }
             Some("Tail") => Component::Transition(Transition {
                 length_m: num(s, "length"),
                 fore_radius_m: num(s, "top_radius"),
                 aft_radius_m: num(s, "bottom_radius"),
+                shape: NoseShape::Conical,
+                surface: Surface::default(),
                 mass: no_mass,
             }),
             other => panic!("{name}: surface type {other:?} not mapped in this test"),
@@ -251,7 +254,7 @@ fn val_rocketpy_fin_interference_and_roll_geometry() {
         let case = build(name);
         let theirs = case.rocket["aerodynamic_surfaces"].as_array().unwrap();
         for (p, t) in case.airframe.components().iter().zip(theirs) {
-            if let Component::FinSet(f) = p.component {
+            if let Component::FinSet(f) = &p.component {
                 let k = f.interference();
                 let g = &t["geometry"];
                 for (ours, key) in [

@@ -26,9 +26,9 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use hpr_service::wire::{
-    AeroSpec, CdSpec, ComponentSpec, EnvironmentSpec, Flight, GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec,
-    MotorSpec, NormalForceSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec, RocketSpec, SettingsSpec, ThrustSpec,
-    TriggerSpec, WindSpec,
+    AeroSpec, BodyTubeSpec, CdSpec, ComponentSpec, EnvironmentSpec, FinSetSpec, Flight, GrainsSpec, GravitySpec,
+    LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec,
+    RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -200,13 +200,14 @@ impl Case {
                     nose_end = at + length;
                     placed.push((
                         at,
-                        ComponentSpec::NoseCone {
+                        ComponentSpec::NoseCone(NoseConeSpec {
                             station_m: at,
                             shape,
                             length_m: length,
                             base_radius_m: self.num_at(s, "/base_radius")?,
                             mass: massless.clone(),
-                        },
+                            ..Default::default()
+                        }),
                     ));
                 }
                 Some("TrapezoidalFins") => {
@@ -226,7 +227,7 @@ impl Case {
                     };
                     placed.push((
                         at,
-                        ComponentSpec::FinSet {
+                        ComponentSpec::FinSet(FinSetSpec {
                             station_m: at,
                             count: s["n"]
                                 .as_u64()
@@ -241,7 +242,8 @@ impl Case {
                             body_radius_m: self.num_at(s, "/rocket_radius")?,
                             section_lift_slope_per_rad: slope,
                             mass: massless.clone(),
-                        },
+                            ..Default::default()
+                        }),
                     ));
                 }
                 Some("Tail") => {
@@ -269,18 +271,25 @@ impl Case {
             if s - at > MIN_TUBE_M {
                 placed.push((
                     at,
-                    ComponentSpec::BodyTube { station_m: at, length_m: s - at, radius_m: r, mass: massless.clone() },
+                    ComponentSpec::BodyTube(BodyTubeSpec {
+                        station_m: at,
+                        length_m: s - at,
+                        radius_m: r,
+                        mass: massless.clone(),
+                        ..Default::default()
+                    }),
                 ));
             }
             placed.push((
                 s,
-                ComponentSpec::Transition {
+                ComponentSpec::Transition(TransitionSpec {
                     station_m: s,
                     length_m: len,
                     fore_radius_m: fore,
                     aft_radius_m: aft,
                     mass: massless.clone(),
-                },
+                    ..Default::default()
+                }),
             ));
             at = s + len;
             r = aft;
@@ -288,12 +297,13 @@ impl Case {
         if nozzle_station - at > MIN_TUBE_M {
             placed.push((
                 at,
-                ComponentSpec::BodyTube {
+                ComponentSpec::BodyTube(BodyTubeSpec {
                     station_m: at,
                     length_m: nozzle_station - at,
                     radius_m: r,
                     mass: massless.clone(),
-                },
+                    ..Default::default()
+                }),
             ));
         }
 
@@ -310,7 +320,11 @@ impl Case {
                 let s = station(z) - 0.5 * BUTTON_DIAMETER_M;
                 placed.push((
                     s,
-                    ComponentSpec::RailButton { station_m: s, outer_diameter_m: BUTTON_DIAMETER_M, mass_kg: 0.0 },
+                    ComponentSpec::RailButton(RailButtonSpec {
+                        station_m: s,
+                        outer_diameter_m: BUTTON_DIAMETER_M,
+                        ..Default::default()
+                    }),
                 ));
             }
         }
@@ -388,7 +402,12 @@ impl Case {
         }
         let power_on_drag = drag_specs.pop();
         let power_off_drag = drag_specs.pop().ok_or_else(|| self.field_err("drag_variants", "no power-off drag"))?;
-        let aerodynamics = AeroSpec { power_off_drag, power_on_drag, normal_force: NormalForceSpec::Barrowman };
+        let aerodynamics = AeroSpec {
+            power_off_drag: Some(power_off_drag),
+            power_on_drag,
+            normal_force: NormalForceSpec::Rocketpy,
+            ..Default::default()
+        };
 
         let (motor, thrust_source, rocketpy_points) = self.motor(&rocket["motor"], nozzle_station)?;
         let thrust_index = inputs.len();

@@ -93,6 +93,7 @@ pub fn spec() -> utoipa::openapi::OpenApi {
     let mut doc = ApiDoc::openapi();
     // The version is the crate's, so the committed file changes only when the API does.
     doc.info.version = env!("CARGO_PKG_VERSION").to_string();
+    crate::wire::tag_component_schemas(&mut doc);
     doc
 }
 

@@ -19,8 +19,12 @@ pub use environment::{AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
 pub use launch::LaunchSpec;
 pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, ThrustSpec};
 pub use recovery::{ParachuteSpec, TriggerSpec};
+pub use rocket::tag_component_schemas;
 pub use rocket::{
-    AeroSpec, CdSpec, ComponentSpec, MassOverrideSpec, NormalForceSpec, NoseShapeSpec, PartMassSpec, RocketSpec,
+    AeroSpec, BodyTubeSpec, CdSpec, ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, FinSetSpec, FinishName,
+    FinishSpec, FreeFormFinSetSpec, LaunchLugSpec, MassOverrideSpec, NormalForceSpec, NormalForceTableSpec,
+    NoseConeSpec, NoseShapeSpec, PartMassSpec, PointMassSpec, RailButtonSpec, RocketSpec, TransitionSpec,
+    TubeFinSetSpec,
 };
 pub use settings::{IntegratorSpec, SettingsSpec, FLIGHT_TOLERANCE, SWEEP_TOLERANCE};
 

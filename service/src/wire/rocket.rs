@@ -1,6 +1,10 @@
 //! The airframe on the wire: its components from the nose tip, an optional declared dry mass,
 //! the reference diameter and the aerodynamic model, checked into the engine's `Airframe` and
 //! `Aerodynamics`.
+//!
+//! Each component kind is its own struct (`NoseConeSpec`, `FinSetSpec`, …) in a `kind`-tagged
+//! enum, so that code building a description names the fields it sets and takes the rest from
+//! `Default`.
 
 use hpr_engine::aero::{Aerodynamics, Drag, MachTable};
 use hpr_engine::frames::Mat3;
@@ -10,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::{err, finite, non_negative, positive, FieldError};
 
 /// The airframe.
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RocketSpec {
     /// Components, ordered from the nose tip.
@@ -21,12 +25,13 @@ pub struct RocketSpec {
     /// Reference diameter, m (default: the largest body diameter).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_diameter_m: Option<f64>,
-    /// The aerodynamic model.
+    /// The aerodynamic model (default: everything computed from the components).
+    #[serde(default)]
     pub aerodynamics: AeroSpec,
 }
 
 /// Declared mass properties (RocketPy's `Rocket(mass, inertia, center_of_mass_without_motor)`).
-#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MassOverrideSpec {
     /// Mass without motors, kg.
@@ -66,11 +71,12 @@ impl Default for PartMassSpec {
     }
 }
 
-/// Nose-cone profiles.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+/// Nose-cone and transition profiles.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum NoseShapeSpec {
     /// Straight cone.
+    #[default]
     Conical,
     /// Tangent ogive.
     Ogive,
@@ -99,110 +105,367 @@ pub enum NoseShapeSpec {
         /// n.
         n: f64,
     },
+    /// OpenRocket's ogive with parameter κ in [0, 1]: 1 the tangent ogive, smaller values
+    /// secant ogives, 0 a cone.
+    OgiveSeries {
+        /// κ.
+        k: f64,
+    },
+}
+
+/// A surface finish: one of OpenRocket's named finishes (its roughness heights, after Hoerner
+/// 1965) or a roughness height.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(untagged, deny_unknown_fields)]
+pub enum FinishSpec {
+    /// A named finish.
+    Named(FinishName),
+    /// An equivalent sand-grain roughness height.
+    Roughness {
+        /// m.
+        roughness_m: f64,
+    },
+}
+
+impl Default for FinishSpec {
+    fn default() -> Self {
+        FinishSpec::Named(FinishName::Normal)
+    }
+}
+
+/// OpenRocket's named finishes and their roughness heights.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FinishName {
+    /// Rough, 500 µm.
+    Rough,
+    /// Rough unfinished, 250 µm.
+    RoughUnfinished,
+    /// Unfinished, 150 µm.
+    Unfinished,
+    /// Regular paint, 60 µm (the default).
+    #[default]
+    Normal,
+    /// Smooth paint, 20 µm.
+    Smooth,
+    /// Optimum paint, 5 µm.
+    Optimum,
+    /// Polished, 2 µm.
+    Polished,
+    /// Finished and polished, 0.5 µm.
+    FinishPolished,
+    /// Mirror, 0.
+    Mirror,
+}
+
+impl FinishSpec {
+    fn roughness_m(&self) -> f64 {
+        match self {
+            FinishSpec::Roughness { roughness_m } => *roughness_m,
+            FinishSpec::Named(n) => match n {
+                FinishName::Rough => 500e-6,
+                FinishName::RoughUnfinished => 250e-6,
+                FinishName::Unfinished => 150e-6,
+                FinishName::Normal => 60e-6,
+                FinishName::Smooth => 20e-6,
+                FinishName::Optimum => 5e-6,
+                FinishName::Polished => 2e-6,
+                FinishName::FinishPolished => 0.5e-6,
+                FinishName::Mirror => 0.0,
+            },
+        }
+    }
+}
+
+/// A fin's cross-section.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CrossSectionSpec {
+    /// Square leading and trailing edges (the default).
+    #[default]
+    Square,
+    /// Rounded edges.
+    Rounded,
+    /// A rounded leading edge and a tapering trailing edge.
+    Airfoil,
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
+}
+
+/// A nose cone, its tip at `station_m`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NoseConeSpec {
+    /// Station of the tip, m.
+    #[serde(default)]
+    pub station_m: f64,
+    /// Profile.
+    pub shape: NoseShapeSpec,
+    /// Length, m.
+    pub length_m: f64,
+    /// Base radius, m.
+    pub base_radius_m: f64,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this part's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass.
+    #[serde(default)]
+    pub mass: PartMassSpec,
+}
+
+/// A body tube.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BodyTubeSpec {
+    /// Station of the forward end, m.
+    pub station_m: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Outer radius, m.
+    pub radius_m: f64,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this part's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass.
+    #[serde(default)]
+    pub mass: PartMassSpec,
+}
+
+/// A transition (shoulder or boattail): a nose profile of base |r_aft − r_fore| standing on the
+/// smaller radius, tip at the smaller end; conical by default.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TransitionSpec {
+    /// Station of the forward end, m.
+    pub station_m: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Forward radius, m.
+    pub fore_radius_m: f64,
+    /// Aft radius, m.
+    pub aft_radius_m: f64,
+    /// Profile (default conical).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub shape: NoseShapeSpec,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this part's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass.
+    #[serde(default)]
+    pub mass: PartMassSpec,
+}
+
+/// What every fin set shares: count, thickness, cant, body radius, section slope,
+/// cross-section, roll position, finish and mass.
+macro_rules! fin_set_spec {
+    ($(#[$doc:meta])* $name:ident { $($(#[$fdoc:meta])* pub $field:ident: $ty:ty,)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            /// Station of the root chord's leading edge, m.
+            pub station_m: f64,
+            /// Number of fins.
+            pub count: u32,
+            $($(#[$fdoc])* pub $field: $ty,)*
+            /// Thickness, m.
+            #[serde(default)]
+            pub thickness_m: f64,
+            /// Cant, degrees.
+            #[serde(default)]
+            pub cant_deg: f64,
+            /// Body radius at the root, m.
+            pub body_radius_m: f64,
+            /// Section lift slope, per radian (default 2π, a flat plate).
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            pub section_lift_slope_per_rad: Option<f64>,
+            /// Cross-section of the edges (default square).
+            #[serde(default, skip_serializing_if = "is_default")]
+            pub cross_section: CrossSectionSpec,
+            /// Roll position of the first fin, degrees from x_B toward y_B (default 0).
+            #[serde(default, skip_serializing_if = "is_default")]
+            pub roll_deg: f64,
+            /// Surface finish (default regular paint, 60 µm).
+            #[serde(default, skip_serializing_if = "is_default")]
+            pub finish: FinishSpec,
+            /// A drag coefficient on the reference area replacing this set's computed drag.
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            pub cd_override: Option<f64>,
+            /// Mass of the whole set.
+            #[serde(default)]
+            pub mass: PartMassSpec,
+        }
+    };
+}
+
+fin_set_spec! {
+    /// A set of trapezoidal fins.
+    FinSetSpec {
+        /// Root chord, m.
+        pub root_chord_m: f64,
+        /// Tip chord, m.
+        pub tip_chord_m: f64,
+        /// Span, m.
+        pub span_m: f64,
+        /// Leading-edge sweep length, m.
+        #[serde(default)]
+        pub sweep_m: f64,
+    }
+}
+
+fin_set_spec! {
+    /// A set of elliptical fins: half an ellipse on the root chord.
+    EllipticalFinSetSpec {
+        /// Root chord, m.
+        pub root_chord_m: f64,
+        /// Span, m.
+        pub span_m: f64,
+    }
+}
+
+fin_set_spec! {
+    /// A set of free-form fins: one fin's outline as points (x aft of the root's leading edge,
+    /// y out from the root), from [0, 0] round to the root's trailing edge [c_r, 0].
+    FreeFormFinSetSpec {
+        /// The outline's points [x, y], m.
+        pub points_m: Vec<[f64; 2]>,
+    }
+}
+
+/// A set of tube fins: short tubes along the body, touching it, spaced evenly round it.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TubeFinSetSpec {
+    /// Station of the tubes' forward ends, m.
+    pub station_m: f64,
+    /// Number of tubes.
+    pub count: u32,
+    /// Length of each tube, m.
+    pub length_m: f64,
+    /// Outer radius of each tube, m.
+    pub outer_radius_m: f64,
+    /// Inner radius of each tube, m.
+    pub inner_radius_m: f64,
+    /// Body radius where they sit, m.
+    pub body_radius_m: f64,
+    /// Roll position of the first tube, degrees from x_B toward y_B (default 0).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub roll_deg: f64,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this set's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass of the whole set.
+    #[serde(default)]
+    pub mass: PartMassSpec,
+}
+
+/// A rail button. Its drag needs its height; without one it is OpenRocket's default 1010
+/// button scaled to the outer diameter (height = outer diameter, notch 0.82 of it, base and
+/// flange 0.21 of the height each).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RailButtonSpec {
+    /// Station of its forward edge, m.
+    pub station_m: f64,
+    /// Outer diameter, m.
+    pub outer_diameter_m: f64,
+    /// Height above the body, m (default the outer diameter).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// Diameter of the notch, m (default 0.82 of the outer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_m: Option<f64>,
+    /// Height of the standoff below the notch, m (default 0.21 of the height).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_height_m: Option<f64>,
+    /// Height of the flange above the notch, m (default 0.21 of the height).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flange_height_m: Option<f64>,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this part's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass, kg.
+    #[serde(default)]
+    pub mass_kg: f64,
+}
+
+/// A launch lug: a short tube on the body. Its drag needs its diameters; without them it is
+/// OpenRocket's default lug (10 mm outside, a 1 mm wall).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchLugSpec {
+    /// Station of its forward end, m.
+    pub station_m: f64,
+    /// Length, m.
+    pub length_m: f64,
+    /// Outer diameter, m (default 0.010).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_diameter_m: Option<f64>,
+    /// Inner diameter, m (default the outer less 2 mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_diameter_m: Option<f64>,
+    /// Surface finish (default regular paint, 60 µm).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub finish: FinishSpec,
+    /// A drag coefficient on the reference area replacing this part's computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_override: Option<f64>,
+    /// Mass, kg.
+    #[serde(default)]
+    pub mass_kg: f64,
+}
+
+/// A point mass on the axis.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PointMassSpec {
+    /// Station, m.
+    pub station_m: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
 }
 
 /// One airframe component, `kind`-tagged; `station_m` is its forward end, m aft of the nose tip.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ComponentSpec {
     /// A nose cone.
-    NoseCone {
-        /// Station of the tip, m.
-        #[serde(default)]
-        station_m: f64,
-        /// Profile.
-        shape: NoseShapeSpec,
-        /// Length, m.
-        length_m: f64,
-        /// Base radius, m.
-        base_radius_m: f64,
-        /// Mass.
-        #[serde(default)]
-        mass: PartMassSpec,
-    },
+    NoseCone(NoseConeSpec),
     /// A body tube.
-    BodyTube {
-        /// Station of the forward end, m.
-        station_m: f64,
-        /// Length, m.
-        length_m: f64,
-        /// Outer radius, m.
-        radius_m: f64,
-        /// Mass.
-        #[serde(default)]
-        mass: PartMassSpec,
-    },
-    /// A conical transition (shoulder or boattail).
-    Transition {
-        /// Station of the forward end, m.
-        station_m: f64,
-        /// Length, m.
-        length_m: f64,
-        /// Forward radius, m.
-        fore_radius_m: f64,
-        /// Aft radius, m.
-        aft_radius_m: f64,
-        /// Mass.
-        #[serde(default)]
-        mass: PartMassSpec,
-    },
+    BodyTube(BodyTubeSpec),
+    /// A transition.
+    Transition(TransitionSpec),
     /// A set of trapezoidal fins.
-    FinSet {
-        /// Station of the root chord's leading edge, m.
-        station_m: f64,
-        /// Number of fins.
-        count: u32,
-        /// Root chord, m.
-        root_chord_m: f64,
-        /// Tip chord, m.
-        tip_chord_m: f64,
-        /// Span, m.
-        span_m: f64,
-        /// Leading-edge sweep length, m.
-        #[serde(default)]
-        sweep_m: f64,
-        /// Thickness, m.
-        #[serde(default)]
-        thickness_m: f64,
-        /// Cant, degrees.
-        #[serde(default)]
-        cant_deg: f64,
-        /// Body radius at the root, m.
-        body_radius_m: f64,
-        /// Section lift slope, per radian (default 2π, a flat plate).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        section_lift_slope_per_rad: Option<f64>,
-        /// Mass.
-        #[serde(default)]
-        mass: PartMassSpec,
-    },
+    FinSet(FinSetSpec),
+    /// A set of elliptical fins.
+    EllipticalFinSet(EllipticalFinSetSpec),
+    /// A set of free-form fins.
+    FreeFormFinSet(FreeFormFinSetSpec),
+    /// A set of tube fins.
+    TubeFinSet(TubeFinSetSpec),
     /// A rail button.
-    RailButton {
-        /// Station of its forward edge, m.
-        station_m: f64,
-        /// Outer diameter, m.
-        outer_diameter_m: f64,
-        /// Mass, kg.
-        #[serde(default)]
-        mass_kg: f64,
-    },
+    RailButton(RailButtonSpec),
     /// A launch lug.
-    LaunchLug {
-        /// Station of its forward end, m.
-        station_m: f64,
-        /// Length, m.
-        length_m: f64,
-        /// Mass, kg.
-        #[serde(default)]
-        mass_kg: f64,
-    },
+    LaunchLug(LaunchLugSpec),
     /// A point mass on the axis.
-    PointMass {
-        /// Station, m.
-        station_m: f64,
-        /// Mass, kg.
-        mass_kg: f64,
-    },
+    PointMass(PointMassSpec),
 }
 
 /// A drag coefficient: a constant, or a table of [Mach, C_D] pairs (linear, constant beyond).
@@ -215,29 +478,98 @@ pub enum CdSpec {
     Table(Vec<[f64; 2]>),
 }
 
-/// The aerodynamics.
+/// The aerodynamics. With nothing given, drag, normal force and roll are all computed from the
+/// components (docs/aerodynamics.md); a declared drag table or normal-force table replaces the
+/// computed one.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AeroSpec {
-    /// Declared drag, power off (RocketPy's `power_off_drag`).
-    pub power_off_drag: CdSpec,
-    /// Declared drag, power on (default: the power-off drag).
+    /// Declared drag while no motor burns (RocketPy's `power_off_drag`, or a table from
+    /// RASAero II or OpenRocket); absent: the computed drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub power_off_drag: Option<CdSpec>,
+    /// Declared drag while a motor burns (default: the power-off drag); needs `power_off_drag`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub power_on_drag: Option<CdSpec>,
-    /// Normal-force model: `barrowman` (per component, the default) or `none`.
+    /// A multiplier on the drag, declared or computed (default 1): a sweep disperses a real
+    /// curve by dispersing this one factor.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub drag_factor: f64,
+    /// The normal-force model (default `computed`).
     #[serde(default)]
     pub normal_force: NormalForceSpec,
+    /// A multiplier on the normal force, computed or declared (default 1).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub normal_force_factor: f64,
+    /// Body lift (tubes, noses and transitions, growing with sin²α) in the computed normal
+    /// force (default true); RocketPy has none.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub body_lift: bool,
+    /// A perfectly finished rocket: a laminar boundary layer below Re 5·10⁵ and roughness only
+    /// above Re 10⁶ (OpenRocket's "perfect finish"; default false, fully turbulent).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub perfect_finish: bool,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
+}
+fn yes() -> bool {
+    true
+}
+fn is_true(v: &bool) -> bool {
+    *v
+}
+
+impl Default for AeroSpec {
+    fn default() -> Self {
+        Self {
+            power_off_drag: None,
+            power_on_drag: None,
+            drag_factor: 1.0,
+            normal_force: NormalForceSpec::default(),
+            normal_force_factor: 1.0,
+            body_lift: true,
+            perfect_finish: false,
+        }
+    }
 }
 
 /// Normal-force models.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Default, utoipa::ToSchema)]
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, Default, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum NormalForceSpec {
-    /// Barrowman per component (nose, transitions, fins).
+    /// Computed per component: Barrowman with compressibility below Mach 0.9, a transonic
+    /// blend, supersonic strip theory to Mach 5, body lift (docs/aerodynamics.md).
     #[default]
-    Barrowman,
+    Computed,
+    /// RocketPy 1.13.0's conventions: Barrowman's components with Diederich's fin correlation
+    /// and RocketPy's β, no body lift (for comparisons with RocketPy; `barrowman` is an alias).
+    #[serde(alias = "barrowman")]
+    Rocketpy,
     /// None: drag only.
     None,
+    /// A declared table of C_N and the centre of pressure against Mach and α (as RASAero II
+    /// exports), replacing the computed normal force.
+    Table(NormalForceTableSpec),
+}
+
+/// C_N and the centre of pressure on a Mach × α grid, bilinear between the points and held
+/// beyond the ends.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NormalForceTableSpec {
+    /// Mach numbers, increasing, ≥ 0.
+    pub mach: Vec<f64>,
+    /// Angles of attack, degrees, increasing from 0.
+    pub alpha_deg: Vec<f64>,
+    /// C_N on the reference area: one row per Mach number, one value per angle.
+    pub cn: Vec<Vec<f64>>,
+    /// Centre of pressure, m aft of the nose tip: one row per Mach number, one value per angle.
+    pub cp_station_m: Vec<Vec<f64>>,
 }
 
 fn cd_table(path: &str, cd: &CdSpec) -> Result<MachTable, FieldError> {
@@ -266,86 +598,185 @@ fn part_mass(path: &str, m: &PartMassSpec) -> Result<PartMass, FieldError> {
     })
 }
 
+fn shape(s: &NoseShapeSpec) -> rocket::NoseShape {
+    use rocket::NoseShape as S;
+    match *s {
+        NoseShapeSpec::Conical => S::Conical,
+        NoseShapeSpec::Ogive => S::Ogive,
+        NoseShapeSpec::VonKarman => S::VonKarman,
+        NoseShapeSpec::LvHaack => S::Haack { c: 1.0 / 3.0 },
+        NoseShapeSpec::Parabolic => S::Parabolic { k: 0.5 },
+        NoseShapeSpec::PowerHalf => S::PowerSeries { n: 0.5 },
+        NoseShapeSpec::Elliptical => S::Elliptical,
+        NoseShapeSpec::Haack { c } => S::Haack { c },
+        NoseShapeSpec::ParabolicSeries { k } => S::Parabolic { k },
+        NoseShapeSpec::PowerSeries { n } => S::PowerSeries { n },
+        NoseShapeSpec::OgiveSeries { k } => S::OgiveSeries { k },
+    }
+}
+
+fn surface(finish: &FinishSpec, cd_override: Option<f64>) -> rocket::Surface {
+    rocket::Surface { roughness_m: finish.roughness_m(), cd_override }
+}
+
+/// The engine's fin set from the wire's shared fields and a planform.
+#[allow(clippy::too_many_arguments)]
+fn fin_set(
+    path: &str,
+    count: u32,
+    planform: rocket::FinPlanform,
+    thickness_m: f64,
+    cant_deg: f64,
+    body_radius_m: f64,
+    section_lift_slope_per_rad: Option<f64>,
+    cross_section: CrossSectionSpec,
+    roll_deg: f64,
+    finish: &FinishSpec,
+    cd_override: Option<f64>,
+    mass: &PartMassSpec,
+) -> Result<rocket::FinSet, FieldError> {
+    Ok(rocket::FinSet {
+        count,
+        planform,
+        thickness_m,
+        cant_rad: finite(&format!("{path}.cant_deg"), cant_deg)?.to_radians(),
+        body_radius_m,
+        section_lift_slope_per_rad,
+        cross_section: match cross_section {
+            CrossSectionSpec::Square => rocket::FinCrossSection::Square,
+            CrossSectionSpec::Rounded => rocket::FinCrossSection::Rounded,
+            CrossSectionSpec::Airfoil => rocket::FinCrossSection::Airfoil,
+        },
+        roll_rad: finite(&format!("{path}.roll_deg"), roll_deg)?.to_radians(),
+        surface: surface(finish, cd_override),
+        mass: part_mass(&format!("{path}.mass"), mass)?,
+    })
+}
+
 impl ComponentSpec {
+    /// The component's station, m aft of the nose tip.
+    pub fn station_m(&self) -> f64 {
+        match self {
+            ComponentSpec::NoseCone(c) => c.station_m,
+            ComponentSpec::BodyTube(c) => c.station_m,
+            ComponentSpec::Transition(c) => c.station_m,
+            ComponentSpec::FinSet(c) => c.station_m,
+            ComponentSpec::EllipticalFinSet(c) => c.station_m,
+            ComponentSpec::FreeFormFinSet(c) => c.station_m,
+            ComponentSpec::TubeFinSet(c) => c.station_m,
+            ComponentSpec::RailButton(c) => c.station_m,
+            ComponentSpec::LaunchLug(c) => c.station_m,
+            ComponentSpec::PointMass(c) => c.station_m,
+        }
+    }
+
     fn to_engine(&self, path: &str) -> Result<Placed, FieldError> {
         use rocket::Component as C;
         let pm = |m: &PartMassSpec| part_mass(&format!("{path}.mass"), m);
-        let (station_m, component) = match self {
-            ComponentSpec::NoseCone { station_m, shape, length_m, base_radius_m, mass } => {
-                let shape = match shape {
-                    NoseShapeSpec::Conical => rocket::NoseShape::Conical,
-                    NoseShapeSpec::Ogive => rocket::NoseShape::Ogive,
-                    NoseShapeSpec::VonKarman => rocket::NoseShape::VonKarman,
-                    NoseShapeSpec::LvHaack => rocket::NoseShape::Haack { c: 1.0 / 3.0 },
-                    NoseShapeSpec::Parabolic => rocket::NoseShape::Parabolic { k: 0.5 },
-                    NoseShapeSpec::PowerHalf => rocket::NoseShape::PowerSeries { n: 0.5 },
-                    NoseShapeSpec::Elliptical => rocket::NoseShape::Elliptical,
-                    NoseShapeSpec::Haack { c } => rocket::NoseShape::Haack { c: *c },
-                    NoseShapeSpec::ParabolicSeries { k } => rocket::NoseShape::Parabolic { k: *k },
-                    NoseShapeSpec::PowerSeries { n } => rocket::NoseShape::PowerSeries { n: *n },
-                };
-                (
-                    *station_m,
-                    C::NoseCone(rocket::NoseCone {
-                        shape,
-                        length_m: *length_m,
-                        base_radius_m: *base_radius_m,
-                        mass: pm(mass)?,
-                    }),
-                )
+        let component = match self {
+            ComponentSpec::NoseCone(c) => C::NoseCone(rocket::NoseCone {
+                shape: shape(&c.shape),
+                length_m: c.length_m,
+                base_radius_m: c.base_radius_m,
+                surface: surface(&c.finish, c.cd_override),
+                mass: pm(&c.mass)?,
+            }),
+            ComponentSpec::BodyTube(c) => C::BodyTube(rocket::BodyTube {
+                length_m: c.length_m,
+                radius_m: c.radius_m,
+                surface: surface(&c.finish, c.cd_override),
+                mass: pm(&c.mass)?,
+            }),
+            ComponentSpec::Transition(c) => C::Transition(rocket::Transition {
+                length_m: c.length_m,
+                fore_radius_m: c.fore_radius_m,
+                aft_radius_m: c.aft_radius_m,
+                shape: shape(&c.shape),
+                surface: surface(&c.finish, c.cd_override),
+                mass: pm(&c.mass)?,
+            }),
+            ComponentSpec::FinSet(c) => C::FinSet(fin_set(
+                path,
+                c.count,
+                rocket::FinPlanform::Trapezoidal {
+                    root_chord_m: c.root_chord_m,
+                    tip_chord_m: c.tip_chord_m,
+                    span_m: c.span_m,
+                    sweep_m: c.sweep_m,
+                },
+                c.thickness_m,
+                c.cant_deg,
+                c.body_radius_m,
+                c.section_lift_slope_per_rad,
+                c.cross_section,
+                c.roll_deg,
+                &c.finish,
+                c.cd_override,
+                &c.mass,
+            )?),
+            ComponentSpec::EllipticalFinSet(c) => C::FinSet(fin_set(
+                path,
+                c.count,
+                rocket::FinPlanform::Elliptical { root_chord_m: c.root_chord_m, span_m: c.span_m },
+                c.thickness_m,
+                c.cant_deg,
+                c.body_radius_m,
+                c.section_lift_slope_per_rad,
+                c.cross_section,
+                c.roll_deg,
+                &c.finish,
+                c.cd_override,
+                &c.mass,
+            )?),
+            ComponentSpec::FreeFormFinSet(c) => C::FinSet(fin_set(
+                path,
+                c.count,
+                rocket::FinPlanform::FreeForm { points_m: c.points_m.clone() },
+                c.thickness_m,
+                c.cant_deg,
+                c.body_radius_m,
+                c.section_lift_slope_per_rad,
+                c.cross_section,
+                c.roll_deg,
+                &c.finish,
+                c.cd_override,
+                &c.mass,
+            )?),
+            ComponentSpec::TubeFinSet(c) => C::TubeFinSet(rocket::TubeFinSet {
+                count: c.count,
+                length_m: c.length_m,
+                outer_radius_m: c.outer_radius_m,
+                inner_radius_m: c.inner_radius_m,
+                body_radius_m: c.body_radius_m,
+                roll_rad: finite(&format!("{path}.roll_deg"), c.roll_deg)?.to_radians(),
+                surface: surface(&c.finish, c.cd_override),
+                mass: pm(&c.mass)?,
+            }),
+            ComponentSpec::RailButton(c) => {
+                let height = c.height_m.unwrap_or(c.outer_diameter_m);
+                C::RailButton(rocket::RailButton {
+                    outer_diameter_m: c.outer_diameter_m,
+                    inner_diameter_m: c.inner_diameter_m.unwrap_or(c.outer_diameter_m * (0.008 / 0.0097)),
+                    height_m: height,
+                    base_height_m: c.base_height_m.unwrap_or(height * (0.002 / 0.0097)),
+                    flange_height_m: c.flange_height_m.unwrap_or(height * (0.002 / 0.0097)),
+                    surface: surface(&c.finish, c.cd_override),
+                    mass_kg: c.mass_kg,
+                })
             }
-            ComponentSpec::BodyTube { station_m, length_m, radius_m, mass } => (
-                *station_m,
-                C::BodyTube(rocket::BodyTube { length_m: *length_m, radius_m: *radius_m, mass: pm(mass)? }),
-            ),
-            ComponentSpec::Transition { station_m, length_m, fore_radius_m, aft_radius_m, mass } => (
-                *station_m,
-                C::Transition(rocket::Transition {
-                    length_m: *length_m,
-                    fore_radius_m: *fore_radius_m,
-                    aft_radius_m: *aft_radius_m,
-                    mass: pm(mass)?,
-                }),
-            ),
-            ComponentSpec::FinSet {
-                station_m,
-                count,
-                root_chord_m,
-                tip_chord_m,
-                span_m,
-                sweep_m,
-                thickness_m,
-                cant_deg,
-                body_radius_m,
-                section_lift_slope_per_rad,
-                mass,
-            } => (
-                *station_m,
-                C::FinSet(rocket::FinSet {
-                    count: *count,
-                    root_chord_m: *root_chord_m,
-                    tip_chord_m: *tip_chord_m,
-                    span_m: *span_m,
-                    sweep_m: *sweep_m,
-                    thickness_m: *thickness_m,
-                    cant_rad: finite(&format!("{path}.cant_deg"), *cant_deg)?.to_radians(),
-                    body_radius_m: *body_radius_m,
-                    section_lift_slope_per_rad: *section_lift_slope_per_rad,
-                    mass: pm(mass)?,
-                }),
-            ),
-            ComponentSpec::RailButton { station_m, outer_diameter_m, mass_kg } => (
-                *station_m,
-                C::RailButton(rocket::RailButton { outer_diameter_m: *outer_diameter_m, mass_kg: *mass_kg }),
-            ),
-            ComponentSpec::LaunchLug { station_m, length_m, mass_kg } => {
-                (*station_m, C::LaunchLug(rocket::LaunchLug { length_m: *length_m, mass_kg: *mass_kg }))
+            ComponentSpec::LaunchLug(c) => {
+                let outer = c.outer_diameter_m.unwrap_or(0.010);
+                C::LaunchLug(rocket::LaunchLug {
+                    length_m: c.length_m,
+                    outer_diameter_m: outer,
+                    inner_diameter_m: c.inner_diameter_m.unwrap_or((outer - 0.002).max(0.0)),
+                    surface: surface(&c.finish, c.cd_override),
+                    mass_kg: c.mass_kg,
+                })
             }
-            ComponentSpec::PointMass { station_m, mass_kg } => {
-                (*station_m, C::PointMass(rocket::PointMass { mass_kg: *mass_kg }))
-            }
+            ComponentSpec::PointMass(c) => C::PointMass(rocket::PointMass { mass_kg: c.mass_kg }),
         };
-        Ok(Placed { station_m, component })
+        Ok(Placed { station_m: self.station_m(), component })
     }
 }
 
@@ -387,14 +818,42 @@ impl RocketSpec {
             None => airframe.reference_diameter_m(),
         };
         let area = core::f64::consts::PI * 0.25 * d_ref * d_ref;
-        let power_off = cd_table("rocket.aerodynamics.power_off_drag", &r.aerodynamics.power_off_drag)?;
-        let power_on = match &r.aerodynamics.power_on_drag {
-            Some(cd) => cd_table("rocket.aerodynamics.power_on_drag", cd)?,
-            None => power_off.clone(),
+        let a = &r.aerodynamics;
+        let p = "rocket.aerodynamics";
+        positive(&format!("{p}.drag_factor"), a.drag_factor)?;
+        positive(&format!("{p}.normal_force_factor"), a.normal_force_factor)?;
+        let (power_off, power_on) = match (&a.power_off_drag, &a.power_on_drag) {
+            (Some(off), on) => {
+                let power_off = cd_table(&format!("{p}.power_off_drag"), off)?;
+                let power_on = match on {
+                    Some(cd) => cd_table(&format!("{p}.power_on_drag"), cd)?,
+                    None => power_off.clone(),
+                };
+                (power_off, power_on)
+            }
+            (None, Some(_)) => return Err(err(format!("{p}.power_on_drag"), "needs power_off_drag as well")),
+            (None, None) => {
+                return Err(err(
+                    format!("{p}.power_off_drag"),
+                    "computed drag is not available yet: give a drag coefficient or table",
+                ))
+            }
         };
-        let (surfaces, roll) = match r.aerodynamics.normal_force {
-            NormalForceSpec::Barrowman => (airframe.lift_surfaces(area), airframe.roll(area, d_ref)),
+        let tube_fins = r.components.iter().position(|c| matches!(c, ComponentSpec::TubeFinSet(_)));
+        if let (Some(i), NormalForceSpec::Computed | NormalForceSpec::Rocketpy) = (tube_fins, &a.normal_force) {
+            return Err(err(
+                format!("rocket.components[{i}]"),
+                "tube fins have no normal-force model under `rocketpy` (RocketPy has none)",
+            ));
+        }
+        let (surfaces, roll) = match &a.normal_force {
+            NormalForceSpec::Computed | NormalForceSpec::Rocketpy => {
+                (airframe.lift_surfaces(area), airframe.roll(area, d_ref))
+            }
             NormalForceSpec::None => (Vec::new(), None),
+            NormalForceSpec::Table(_) => {
+                return Err(err(format!("{p}.normal_force"), "a declared normal-force table is not available yet"))
+            }
         };
         let aero = Aerodynamics {
             reference_area_m2: area,
@@ -406,4 +865,53 @@ impl RocketSpec {
         };
         Ok((airframe, aero))
     }
+}
+
+/// The component kinds and their schemas' names, as `ComponentSpec` tags them.
+const COMPONENT_KINDS: [(&str, &str); 10] = [
+    ("nose_cone", "NoseConeSpec"),
+    ("body_tube", "BodyTubeSpec"),
+    ("transition", "TransitionSpec"),
+    ("fin_set", "FinSetSpec"),
+    ("elliptical_fin_set", "EllipticalFinSetSpec"),
+    ("free_form_fin_set", "FreeFormFinSetSpec"),
+    ("tube_fin_set", "TubeFinSetSpec"),
+    ("rail_button", "RailButtonSpec"),
+    ("launch_lug", "LaunchLugSpec"),
+    ("point_mass", "PointMassSpec"),
+];
+
+/// Puts each component's `kind` into its own schema, and makes `ComponentSpec` a `oneOf` of
+/// them told by `kind`. utoipa writes an internally tagged enum as `allOf` of the variant's
+/// schema and a `kind` object, but the variant's schema forbids other properties
+/// (`deny_unknown_fields`), which a validator then applies to `kind` too: no document would
+/// validate.
+pub fn tag_component_schemas(doc: &mut utoipa::openapi::OpenApi) {
+    let Some(components) = doc.components.as_mut() else { return };
+    let schemas = &mut components.schemas;
+    for (kind, name) in COMPONENT_KINDS {
+        let Some(schema) = schemas.get(name) else { continue };
+        let mut v = serde_json::to_value(schema).expect("a schema serializes");
+        v["properties"]["kind"] = serde_json::json!({ "type": "string", "enum": [kind] });
+        if let Some(req) = v["required"].as_array_mut() {
+            req.insert(0, serde_json::json!("kind"));
+        } else {
+            v["required"] = serde_json::json!(["kind"]);
+        }
+        schemas.insert(name.to_string(), serde_json::from_value(v).expect("the schema reads back"));
+    }
+    let one_of: Vec<serde_json::Value> = COMPONENT_KINDS
+        .iter()
+        .map(|(_, name)| serde_json::json!({ "$ref": format!("#/components/schemas/{name}") }))
+        .collect();
+    let mapping: serde_json::Map<String, serde_json::Value> = COMPONENT_KINDS
+        .iter()
+        .map(|(kind, name)| (kind.to_string(), serde_json::json!(format!("#/components/schemas/{name}"))))
+        .collect();
+    let spec = serde_json::json!({
+        "oneOf": one_of,
+        "discriminator": { "propertyName": "kind", "mapping": mapping },
+        "description": "One airframe component, `kind`-tagged; `station_m` is its forward end, m aft of the nose tip."
+    });
+    schemas.insert("ComponentSpec".to_string(), serde_json::from_value(spec).expect("the schema reads back"));
 }

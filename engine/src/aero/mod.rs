@@ -5,6 +5,8 @@
 //! `power_on_drag`) lives here; a component buildup (Barrowman 1967) produces the same
 //! `LiftSurface`s.
 
+pub mod rocketpy;
+
 /// Errors in an aerodynamic description.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
