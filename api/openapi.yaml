@@ -176,20 +176,45 @@ components:
   schemas:
     AeroSpec:
       type: object
-      description: The aerodynamics.
-      required:
-      - power_off_drag
+      description: |-
+        The aerodynamics. With nothing given, drag, normal force and roll are all computed from the
+        components (docs/aerodynamics.md); a declared drag table or normal-force table replaces the
+        computed one.
       properties:
+        body_lift:
+          type: boolean
+          description: |-
+            Body lift (tubes, noses and transitions, growing with sin²α) in the computed normal
+            force (default true); RocketPy has none.
+        drag_factor:
+          type: number
+          format: double
+          description: |-
+            A multiplier on the drag, declared or computed (default 1): a sweep disperses a real
+            curve by dispersing this one factor.
         normal_force:
           $ref: '#/components/schemas/NormalForceSpec'
-          description: 'Normal-force model: `barrowman` (per component, the default) or `none`.'
+          description: The normal-force model (default `computed`).
+        normal_force_factor:
+          type: number
+          format: double
+          description: A multiplier on the normal force, computed or declared (default 1).
+        perfect_finish:
+          type: boolean
+          description: |-
+            A perfectly finished rocket: a laminar boundary layer below Re 5·10⁵ and roughness only
+            above Re 10⁶ (OpenRocket's "perfect finish"; default false, fully turbulent).
         power_off_drag:
-          $ref: '#/components/schemas/CdSpec'
-          description: Declared drag, power off (RocketPy's `power_off_drag`).
+          oneOf:
+          - $ref: '#/components/schemas/CdSpec'
+            description: |-
+              Declared drag while no motor burns (RocketPy's `power_off_drag`, or a table from
+              RASAero II or OpenRocket); absent: the computed drag.
+          - type: 'null'
         power_on_drag:
           oneOf:
           - $ref: '#/components/schemas/CdSpec'
-            description: 'Declared drag, power on (default: the power-off drag).'
+            description: 'Declared drag while a motor burns (default: the power-off drag); needs `power_off_drag`.'
           - type: 'null'
       additionalProperties: false
     AggregateLine:
@@ -275,6 +300,44 @@ components:
                   format: double
                 description: Temperatures, K.
       description: The atmosphere.
+    BodyTubeSpec:
+      type: object
+      description: A body tube.
+      required:
+      - kind
+      - station_m
+      - length_m
+      - radius_m
+      properties:
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this part's computed drag.
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        kind:
+          type: string
+          enum:
+          - body_tube
+        length_m:
+          type: number
+          format: double
+          description: Length, m.
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass.
+        radius_m:
+          type: number
+          format: double
+          description: Outer radius, m.
+        station_m:
+          type: number
+          format: double
+          description: Station of the forward end, m.
+      additionalProperties: false
     CdSpec:
       oneOf:
       - type: number
@@ -290,222 +353,37 @@ components:
       description: 'A drag coefficient: a constant, or a table of [Mach, C_D] pairs (linear, constant beyond).'
     ComponentSpec:
       oneOf:
-      - type: object
-        description: A nose cone.
-        required:
-        - shape
-        - length_m
-        - base_radius_m
-        - kind
-        properties:
-          base_radius_m:
-            type: number
-            format: double
-            description: Base radius, m.
-          kind:
-            type: string
-            enum:
-            - nose_cone
-          length_m:
-            type: number
-            format: double
-            description: Length, m.
-          mass:
-            $ref: '#/components/schemas/PartMassSpec'
-            description: Mass.
-          shape:
-            $ref: '#/components/schemas/NoseShapeSpec'
-            description: Profile.
-          station_m:
-            type: number
-            format: double
-            description: Station of the tip, m.
-      - type: object
-        description: A body tube.
-        required:
-        - station_m
-        - length_m
-        - radius_m
-        - kind
-        properties:
-          kind:
-            type: string
-            enum:
-            - body_tube
-          length_m:
-            type: number
-            format: double
-            description: Length, m.
-          mass:
-            $ref: '#/components/schemas/PartMassSpec'
-            description: Mass.
-          radius_m:
-            type: number
-            format: double
-            description: Outer radius, m.
-          station_m:
-            type: number
-            format: double
-            description: Station of the forward end, m.
-      - type: object
-        description: A conical transition (shoulder or boattail).
-        required:
-        - station_m
-        - length_m
-        - fore_radius_m
-        - aft_radius_m
-        - kind
-        properties:
-          aft_radius_m:
-            type: number
-            format: double
-            description: Aft radius, m.
-          fore_radius_m:
-            type: number
-            format: double
-            description: Forward radius, m.
-          kind:
-            type: string
-            enum:
-            - transition
-          length_m:
-            type: number
-            format: double
-            description: Length, m.
-          mass:
-            $ref: '#/components/schemas/PartMassSpec'
-            description: Mass.
-          station_m:
-            type: number
-            format: double
-            description: Station of the forward end, m.
-      - type: object
-        description: A set of trapezoidal fins.
-        required:
-        - station_m
-        - count
-        - root_chord_m
-        - tip_chord_m
-        - span_m
-        - body_radius_m
-        - kind
-        properties:
-          body_radius_m:
-            type: number
-            format: double
-            description: Body radius at the root, m.
-          cant_deg:
-            type: number
-            format: double
-            description: Cant, degrees.
-          count:
-            type: integer
-            format: int32
-            description: Number of fins.
-            minimum: 0
-          kind:
-            type: string
-            enum:
-            - fin_set
-          mass:
-            $ref: '#/components/schemas/PartMassSpec'
-            description: Mass.
-          root_chord_m:
-            type: number
-            format: double
-            description: Root chord, m.
-          section_lift_slope_per_rad:
-            type:
-            - number
-            - 'null'
-            format: double
-            description: Section lift slope, per radian (default 2π, a flat plate).
-          span_m:
-            type: number
-            format: double
-            description: Span, m.
-          station_m:
-            type: number
-            format: double
-            description: Station of the root chord's leading edge, m.
-          sweep_m:
-            type: number
-            format: double
-            description: Leading-edge sweep length, m.
-          thickness_m:
-            type: number
-            format: double
-            description: Thickness, m.
-          tip_chord_m:
-            type: number
-            format: double
-            description: Tip chord, m.
-      - type: object
-        description: A rail button.
-        required:
-        - station_m
-        - outer_diameter_m
-        - kind
-        properties:
-          kind:
-            type: string
-            enum:
-            - rail_button
-          mass_kg:
-            type: number
-            format: double
-            description: Mass, kg.
-          outer_diameter_m:
-            type: number
-            format: double
-            description: Outer diameter, m.
-          station_m:
-            type: number
-            format: double
-            description: Station of its forward edge, m.
-      - type: object
-        description: A launch lug.
-        required:
-        - station_m
-        - length_m
-        - kind
-        properties:
-          kind:
-            type: string
-            enum:
-            - launch_lug
-          length_m:
-            type: number
-            format: double
-            description: Length, m.
-          mass_kg:
-            type: number
-            format: double
-            description: Mass, kg.
-          station_m:
-            type: number
-            format: double
-            description: Station of its forward end, m.
-      - type: object
-        description: A point mass on the axis.
-        required:
-        - station_m
-        - mass_kg
-        - kind
-        properties:
-          kind:
-            type: string
-            enum:
-            - point_mass
-          mass_kg:
-            type: number
-            format: double
-            description: Mass, kg.
-          station_m:
-            type: number
-            format: double
-            description: Station, m.
+      - $ref: '#/components/schemas/NoseConeSpec'
+      - $ref: '#/components/schemas/BodyTubeSpec'
+      - $ref: '#/components/schemas/TransitionSpec'
+      - $ref: '#/components/schemas/FinSetSpec'
+      - $ref: '#/components/schemas/EllipticalFinSetSpec'
+      - $ref: '#/components/schemas/FreeFormFinSetSpec'
+      - $ref: '#/components/schemas/TubeFinSetSpec'
+      - $ref: '#/components/schemas/RailButtonSpec'
+      - $ref: '#/components/schemas/LaunchLugSpec'
+      - $ref: '#/components/schemas/PointMassSpec'
       description: One airframe component, `kind`-tagged; `station_m` is its forward end, m aft of the nose tip.
+      discriminator:
+        propertyName: kind
+        mapping:
+          body_tube: '#/components/schemas/BodyTubeSpec'
+          elliptical_fin_set: '#/components/schemas/EllipticalFinSetSpec'
+          fin_set: '#/components/schemas/FinSetSpec'
+          free_form_fin_set: '#/components/schemas/FreeFormFinSetSpec'
+          launch_lug: '#/components/schemas/LaunchLugSpec'
+          nose_cone: '#/components/schemas/NoseConeSpec'
+          point_mass: '#/components/schemas/PointMassSpec'
+          rail_button: '#/components/schemas/RailButtonSpec'
+          transition: '#/components/schemas/TransitionSpec'
+          tube_fin_set: '#/components/schemas/TubeFinSetSpec'
+    CrossSectionSpec:
+      type: string
+      description: A fin's cross-section.
+      enum:
+      - square
+      - rounded
+      - airfoil
     Ellipse:
       type: object
       description: One k-sigma landing ellipse.
@@ -555,6 +433,76 @@ components:
           format: int32
           description: k.
           minimum: 0
+    EllipticalFinSetSpec:
+      type: object
+      description: 'A set of elliptical fins: half an ellipse on the root chord.'
+      required:
+      - kind
+      - station_m
+      - count
+      - root_chord_m
+      - span_m
+      - body_radius_m
+      properties:
+        body_radius_m:
+          type: number
+          format: double
+          description: Body radius at the root, m.
+        cant_deg:
+          type: number
+          format: double
+          description: Cant, degrees.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this set's computed drag.
+        count:
+          type: integer
+          format: int32
+          description: Number of fins.
+          minimum: 0
+        cross_section:
+          $ref: '#/components/schemas/CrossSectionSpec'
+          description: Cross-section of the edges (default square).
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        kind:
+          type: string
+          enum:
+          - elliptical_fin_set
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass of the whole set.
+        roll_deg:
+          type: number
+          format: double
+          description: Roll position of the first fin, degrees from x_B toward y_B (default 0).
+        root_chord_m:
+          type: number
+          format: double
+          description: Root chord, m.
+        section_lift_slope_per_rad:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Section lift slope, per radian (default 2π, a flat plate).
+        span_m:
+          type: number
+          format: double
+          description: Span, m.
+        station_m:
+          type: number
+          format: double
+          description: Station of the root chord's leading edge, m.
+        thickness_m:
+          type: number
+          format: double
+          description: Thickness, m.
+      additionalProperties: false
     EnvironmentSpec:
       type: object
       description: The environment.
@@ -744,6 +692,114 @@ components:
           format: int64
           description: All failed runs.
           minimum: 0
+    FinSetSpec:
+      type: object
+      description: A set of trapezoidal fins.
+      required:
+      - kind
+      - station_m
+      - count
+      - root_chord_m
+      - tip_chord_m
+      - span_m
+      - body_radius_m
+      properties:
+        body_radius_m:
+          type: number
+          format: double
+          description: Body radius at the root, m.
+        cant_deg:
+          type: number
+          format: double
+          description: Cant, degrees.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this set's computed drag.
+        count:
+          type: integer
+          format: int32
+          description: Number of fins.
+          minimum: 0
+        cross_section:
+          $ref: '#/components/schemas/CrossSectionSpec'
+          description: Cross-section of the edges (default square).
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        kind:
+          type: string
+          enum:
+          - fin_set
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass of the whole set.
+        roll_deg:
+          type: number
+          format: double
+          description: Roll position of the first fin, degrees from x_B toward y_B (default 0).
+        root_chord_m:
+          type: number
+          format: double
+          description: Root chord, m.
+        section_lift_slope_per_rad:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Section lift slope, per radian (default 2π, a flat plate).
+        span_m:
+          type: number
+          format: double
+          description: Span, m.
+        station_m:
+          type: number
+          format: double
+          description: Station of the root chord's leading edge, m.
+        sweep_m:
+          type: number
+          format: double
+          description: Leading-edge sweep length, m.
+        thickness_m:
+          type: number
+          format: double
+          description: Thickness, m.
+        tip_chord_m:
+          type: number
+          format: double
+          description: Tip chord, m.
+      additionalProperties: false
+    FinishName:
+      type: string
+      description: OpenRocket's named finishes and their roughness heights.
+      enum:
+      - rough
+      - rough_unfinished
+      - unfinished
+      - normal
+      - smooth
+      - optimum
+      - polished
+      - finish_polished
+      - mirror
+    FinishSpec:
+      oneOf:
+      - $ref: '#/components/schemas/FinishName'
+        description: A named finish.
+      - type: object
+        description: An equivalent sand-grain roughness height.
+        required:
+        - roughness_m
+        properties:
+          roughness_m:
+            type: number
+            format: double
+            description: m.
+      description: |-
+        A surface finish: one of OpenRocket's named finishes (its roughness heights, after Hoerner
+        1965) or a roughness height.
     Flight:
       type: object
       description: A whole flight.
@@ -876,6 +932,77 @@ components:
       description: How a flight or a sweep is written.
       enum:
       - ndjson
+    FreeFormFinSetSpec:
+      type: object
+      description: |-
+        A set of free-form fins: one fin's outline as points (x aft of the root's leading edge,
+        y out from the root), from [0, 0] round to the root's trailing edge [c_r, 0].
+      required:
+      - kind
+      - station_m
+      - count
+      - points_m
+      - body_radius_m
+      properties:
+        body_radius_m:
+          type: number
+          format: double
+          description: Body radius at the root, m.
+        cant_deg:
+          type: number
+          format: double
+          description: Cant, degrees.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this set's computed drag.
+        count:
+          type: integer
+          format: int32
+          description: Number of fins.
+          minimum: 0
+        cross_section:
+          $ref: '#/components/schemas/CrossSectionSpec'
+          description: Cross-section of the edges (default square).
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        kind:
+          type: string
+          enum:
+          - free_form_fin_set
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass of the whole set.
+        points_m:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: The outline's points [x, y], m.
+        roll_deg:
+          type: number
+          format: double
+          description: Roll position of the first fin, degrees from x_B toward y_B (default 0).
+        section_lift_slope_per_rad:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Section lift slope, per radian (default 2π, a flat plate).
+        station_m:
+          type: number
+          format: double
+          description: Station of the root chord's leading edge, m.
+        thickness_m:
+          type: number
+          format: double
+          description: Thickness, m.
+      additionalProperties: false
     GrainsSpec:
       type: object
       description: Grain data (RocketPy `SolidMotor`).
@@ -984,6 +1111,54 @@ components:
         north_m:
           $ref: '#/components/schemas/Stats'
           description: North of the pad, m.
+    LaunchLugSpec:
+      type: object
+      description: |-
+        A launch lug: a short tube on the body. Its drag needs its diameters; without them it is
+        OpenRocket's default lug (10 mm outside, a 1 mm wall).
+      required:
+      - kind
+      - station_m
+      - length_m
+      properties:
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this part's computed drag.
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        inner_diameter_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Inner diameter, m (default the outer less 2 mm).
+        kind:
+          type: string
+          enum:
+          - launch_lug
+        length_m:
+          type: number
+          format: double
+          description: Length, m.
+        mass_kg:
+          type: number
+          format: double
+          description: Mass, kg.
+        outer_diameter_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Outer diameter, m (default 0.010).
+        station_m:
+          type: number
+          format: double
+          description: Station of its forward end, m.
+      additionalProperties: false
     LaunchSpec:
       type: object
       description: The rail.
@@ -1114,11 +1289,76 @@ components:
           description: The thrust curve.
       additionalProperties: false
     NormalForceSpec:
-      type: string
+      oneOf:
+      - type: string
+        description: |-
+          Computed per component: Barrowman with compressibility below Mach 0.9, a transonic
+          blend, supersonic strip theory to Mach 5, body lift (docs/aerodynamics.md).
+        enum:
+        - computed
+      - type: string
+        description: |-
+          RocketPy 1.13.0's conventions: Barrowman's components with Diederich's fin correlation
+          and RocketPy's β, no body lift (for comparisons with RocketPy; `barrowman` is an alias).
+        enum:
+        - rocketpy
+      - type: string
+        description: 'None: drag only.'
+        enum:
+        - none
+      - type: object
+        description: |-
+          A declared table of C_N and the centre of pressure against Mach and α (as RASAero II
+          exports), replacing the computed normal force.
+        required:
+        - table
+        properties:
+          table:
+            $ref: '#/components/schemas/NormalForceTableSpec'
+            description: |-
+              A declared table of C_N and the centre of pressure against Mach and α (as RASAero II
+              exports), replacing the computed normal force.
       description: Normal-force models.
-      enum:
-      - barrowman
-      - none
+    NormalForceTableSpec:
+      type: object
+      description: |-
+        C_N and the centre of pressure on a Mach × α grid, bilinear between the points and held
+        beyond the ends.
+      required:
+      - mach
+      - alpha_deg
+      - cn
+      - cp_station_m
+      properties:
+        alpha_deg:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Angles of attack, degrees, increasing from 0.
+        cn:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: 'C_N on the reference area: one row per Mach number, one value per angle.'
+        cp_station_m:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: 'Centre of pressure, m aft of the nose tip: one row per Mach number, one value per angle.'
+        mach:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Mach numbers, increasing, ≥ 0.
+      additionalProperties: false
     NormalSpec:
       type: object
       description: A normal distribution.
@@ -1133,6 +1373,47 @@ components:
           type: number
           format: double
           description: Standard deviation, >= 0.
+      additionalProperties: false
+    NoseConeSpec:
+      type: object
+      description: A nose cone, its tip at `station_m`.
+      required:
+      - kind
+      - shape
+      - length_m
+      - base_radius_m
+      properties:
+        base_radius_m:
+          type: number
+          format: double
+          description: Base radius, m.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this part's computed drag.
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        kind:
+          type: string
+          enum:
+          - nose_cone
+        length_m:
+          type: number
+          format: double
+          description: Length, m.
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass.
+        shape:
+          $ref: '#/components/schemas/NoseShapeSpec'
+          description: Profile.
+        station_m:
+          type: number
+          format: double
+          description: Station of the tip, m.
       additionalProperties: false
     NoseShapeSpec:
       oneOf:
@@ -1209,7 +1490,26 @@ components:
                 type: number
                 format: double
                 description: n.
-      description: Nose-cone profiles.
+      - type: object
+        description: |-
+          OpenRocket's ogive with parameter κ in [0, 1]: 1 the tangent ogive, smaller values
+          secant ogives, 0 a cone.
+        required:
+        - ogive_series
+        properties:
+          ogive_series:
+            type: object
+            description: |-
+              OpenRocket's ogive with parameter κ in [0, 1]: 1 the tangent ogive, smaller values
+              secant ogives, 0 a cone.
+            required:
+            - k
+            properties:
+              k:
+                type: number
+                format: double
+                description: κ.
+      description: Nose-cone and transition profiles.
     ParachuteSpec:
       type: object
       description: A parachute.
@@ -1307,6 +1607,27 @@ components:
       - rail
       - free
       - descent
+    PointMassSpec:
+      type: object
+      description: A point mass on the axis.
+      required:
+      - kind
+      - station_m
+      - mass_kg
+      properties:
+        kind:
+          type: string
+          enum:
+          - point_mass
+        mass_kg:
+          type: number
+          format: double
+          description: Mass, kg.
+        station_m:
+          type: number
+          format: double
+          description: Station, m.
+      additionalProperties: false
     ProgressLine:
       type: object
       description: A progress line.
@@ -1334,16 +1655,76 @@ components:
         type:
           type: string
           description: Always `progress`.
+    RailButtonSpec:
+      type: object
+      description: |-
+        A rail button. Its drag needs its height; without one it is OpenRocket's default 1010
+        button scaled to the outer diameter (height = outer diameter, notch 0.82 of it, base and
+        flange 0.21 of the height each).
+      required:
+      - kind
+      - station_m
+      - outer_diameter_m
+      properties:
+        base_height_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Height of the standoff below the notch, m (default 0.21 of the height).
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this part's computed drag.
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        flange_height_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Height of the flange above the notch, m (default 0.21 of the height).
+        height_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Height above the body, m (default the outer diameter).
+        inner_diameter_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Diameter of the notch, m (default 0.82 of the outer).
+        kind:
+          type: string
+          enum:
+          - rail_button
+        mass_kg:
+          type: number
+          format: double
+          description: Mass, kg.
+        outer_diameter_m:
+          type: number
+          format: double
+          description: Outer diameter, m.
+        station_m:
+          type: number
+          format: double
+          description: Station of its forward edge, m.
+      additionalProperties: false
     RocketSpec:
       type: object
       description: The airframe.
       required:
       - components
-      - aerodynamics
       properties:
         aerodynamics:
           $ref: '#/components/schemas/AeroSpec'
-          description: The aerodynamic model.
+          description: 'The aerodynamic model (default: everything computed from the components).'
         components:
           type: array
           items:
@@ -1901,6 +2282,54 @@ components:
                 format: double
                 description: Total impulse, N·s.
       description: A thrust curve.
+    TransitionSpec:
+      type: object
+      description: |-
+        A transition (shoulder or boattail): a nose profile of base |r_aft − r_fore| standing on the
+        smaller radius, tip at the smaller end; conical by default.
+      required:
+      - kind
+      - station_m
+      - length_m
+      - fore_radius_m
+      - aft_radius_m
+      properties:
+        aft_radius_m:
+          type: number
+          format: double
+          description: Aft radius, m.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this part's computed drag.
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        fore_radius_m:
+          type: number
+          format: double
+          description: Forward radius, m.
+        kind:
+          type: string
+          enum:
+          - transition
+        length_m:
+          type: number
+          format: double
+          description: Length, m.
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass.
+        shape:
+          $ref: '#/components/schemas/NoseShapeSpec'
+          description: Profile (default conical).
+        station_m:
+          type: number
+          format: double
+          description: Station of the forward end, m.
+      additionalProperties: false
     TriangularSpec:
       type: object
       description: A triangular distribution.
@@ -1990,6 +2419,64 @@ components:
                 description: Index in `parachutes`.
                 minimum: 0
       description: Parachute triggers.
+    TubeFinSetSpec:
+      type: object
+      description: 'A set of tube fins: short tubes along the body, touching it, spaced evenly round it.'
+      required:
+      - kind
+      - station_m
+      - count
+      - length_m
+      - outer_radius_m
+      - inner_radius_m
+      - body_radius_m
+      properties:
+        body_radius_m:
+          type: number
+          format: double
+          description: Body radius where they sit, m.
+        cd_override:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: A drag coefficient on the reference area replacing this set's computed drag.
+        count:
+          type: integer
+          format: int32
+          description: Number of tubes.
+          minimum: 0
+        finish:
+          $ref: '#/components/schemas/FinishSpec'
+          description: Surface finish (default regular paint, 60 µm).
+        inner_radius_m:
+          type: number
+          format: double
+          description: Inner radius of each tube, m.
+        kind:
+          type: string
+          enum:
+          - tube_fin_set
+        length_m:
+          type: number
+          format: double
+          description: Length of each tube, m.
+        mass:
+          $ref: '#/components/schemas/PartMassSpec'
+          description: Mass of the whole set.
+        outer_radius_m:
+          type: number
+          format: double
+          description: Outer radius of each tube, m.
+        roll_deg:
+          type: number
+          format: double
+          description: Roll position of the first tube, degrees from x_B toward y_B (default 0).
+        station_m:
+          type: number
+          format: double
+          description: Station of the tubes' forward ends, m.
+      additionalProperties: false
     UniformSpec:
       type: object
       description: A uniform distribution on [low, high].
