@@ -262,6 +262,71 @@ components:
         type:
           type: string
           description: Always `aggregate`.
+    AirBrakesSpec:
+      type: object
+      description: An air brake.
+      required:
+      - levels
+      - mach
+      - cd
+      - mode
+      - schedule
+      - controller_rate_hz
+      properties:
+        cd:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: |-
+            C_D at each level (rows) and Mach number (columns), on `reference_area_m2`; bilinear
+            between them, held beyond the edges.
+        clamp:
+          type: boolean
+          description: Clamp the sampled levels to [0, 1] (default); without it a level outside is an error.
+        controller_rate_hz:
+          type: number
+          format: double
+          description: |-
+            The controller's rate, Hz: it samples the schedule at t = 0, 1/rate, 2/rate, … and holds
+            each level until the next sample.
+        levels:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Deployment levels of the table's rows (0 retracted, 1 fully out), increasing.
+        mach:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Mach numbers of the table's columns, increasing.
+        mode:
+          $ref: '#/components/schemas/BrakeModeSpec'
+          description: |-
+            `replace`: while deployed, the brake's C_D·A stands for the whole rocket's drag (its table
+            is the rocket's drag with the brakes out); `add`: it adds to the rocket's.
+        name:
+          type: string
+          description: Name.
+        reference_area_m2:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'The area the coefficients refer to, m² (default: the rocket''s reference area).'
+        schedule:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: 'The schedule: [time s, level] points, interpolated linearly, held beyond the ends.'
+      additionalProperties: false
     AtmosphereSpec:
       oneOf:
       - type: string
@@ -338,6 +403,12 @@ components:
           format: double
           description: Station of the forward end, m.
       additionalProperties: false
+    BrakeModeSpec:
+      type: string
+      description: Replace or add.
+      enum:
+      - replace
+      - add
     CdSpec:
       oneOf:
       - type: number
@@ -809,6 +880,11 @@ components:
       - environment
       - launch
       properties:
+        air_brakes:
+          type: array
+          items:
+            $ref: '#/components/schemas/AirBrakesSpec'
+          description: Air brakes, deployed on a schedule.
         environment:
           $ref: '#/components/schemas/EnvironmentSpec'
           description: Site, gravity, air, wind.
@@ -1246,7 +1322,9 @@ components:
         grains:
           oneOf:
           - $ref: '#/components/schemas/GrainsSpec'
-            description: RocketPy `SolidMotor` grains; without them the propellant is a lumped cylinder.
+            description: |-
+              RocketPy `SolidMotor` grains; without them (and without a table) the propellant is a
+              lumped cylinder.
           - type: 'null'
         ignition_s:
           type: number
@@ -1278,6 +1356,14 @@ components:
           - 'null'
           format: double
           description: 'Propellant mass, kg (default: the `.eng` file''s).'
+        propellant_table:
+          oneOf:
+          - $ref: '#/components/schemas/PropellantTableSpec'
+            description: |-
+              The propellant's mass, centre and inertia against time (a hybrid or liquid motor, whose
+              propellant does not burn away in proportion to the impulse); instead of
+              `propellant_mass_kg`, `propellant_cg_m` and `grains`.
+          - type: 'null'
         reference_pressure_pa:
           type:
           - number
@@ -1655,6 +1741,58 @@ components:
         type:
           type: string
           description: Always `progress`.
+    PropellantTableSpec:
+      type: object
+      description: |-
+        A propellant tabulated against time from ignition: mass (cubic Hermite on the mass flow
+        where it is given, linear otherwise), centre and inertia (linear), the first row held before
+        its time and the last after. Every time is a stop of the flight.
+      required:
+      - t_s
+      - mass_kg
+      - cg_m
+      properties:
+        cg_m:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Centre of the propellant's mass at each time, m forward of the nozzle exit.
+        inertia_kg_m2:
+          type:
+          - array
+          - 'null'
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: |-
+            Its [transverse, axial] inertia about its own centre at each time, kg·m² (default: a
+            solid cylinder of the motor's `length_m` and `diameter_m`, which must then be given).
+        mass_flow_kg_s:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: |-
+            Its mass flow at each time, kg/s (≤ 0): the mass is then the cubic Hermite through the
+            masses with these slopes, which must keep it falling between samples.
+        mass_kg:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Propellant mass at each time, kg, never increasing.
+        t_s:
+          type: array
+          items:
+            type: number
+            format: double
+          description: Times from ignition, s, increasing; the last at or before burnout.
+      additionalProperties: false
     RailButtonSpec:
       type: object
       description: |-
@@ -2398,6 +2536,35 @@ components:
               event:
                 type: string
                 description: The event's name.
+      - type: object
+        description: |-
+          When every condition given holds, in free flight or under another canopy: the vertical
+          speed below a value and the height above the pad above another (either may be left out,
+          not both). It fires when the last of them comes to hold, on the way up as well as down
+          (a flight computer's "slow and high enough" rule).
+        required:
+        - conditions
+        properties:
+          conditions:
+            type: object
+            description: |-
+              When every condition given holds, in free flight or under another canopy: the vertical
+              speed below a value and the height above the pad above another (either may be left out,
+              not both). It fires when the last of them comes to hold, on the way up as well as down
+              (a flight computer's "slow and high enough" rule).
+            properties:
+              height_above_m:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: Fires only while the height above the pad is above this, m.
+              vertical_speed_below_m_s:
+                type:
+                - number
+                - 'null'
+                format: double
+                description: Fires only while the vertical speed is below this, m/s (positive up).
       - type: object
         description: After another parachute (by index) opens.
         required:

@@ -7,6 +7,7 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod brakes;
 pub mod earth;
 #[doc(hidden)]
 pub mod fixtures;

@@ -53,11 +53,31 @@ pub struct ThrustCurve {
     /// 1 / total impulse, 1/(N·s) (zero for a curve of no impulse): the fraction burnt is a
     /// product, not a division, at every mass evaluation.
     inv_total_ns: f64,
+    /// What clipping the negative samples removed (decision 0015).
+    clipped: Clipped,
+}
+
+/// The negative part of a measured curve, clipped away when the curve was built: how many
+/// samples were below zero, and the impulse of the curve's part below zero, N·s (positive).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Clipped {
+    /// Samples whose thrust was below zero.
+    pub samples: usize,
+    /// |∫ min(F, 0) dt| of the curve as given, N·s.
+    pub impulse_ns: f64,
 }
 
 impl ThrustCurve {
-    /// From (t, F) points with t strictly increasing from t ≥ 0 and F ≥ 0. A curve whose first
-    /// point is not at t = 0 gets a (0, 0) point first (the RASP practice).
+    /// From (t, F) points with t strictly increasing from t ≥ 0. A curve whose first point is not
+    /// at t = 0 gets a (0, 0) point first (the RASP practice).
+    ///
+    /// Thrust below zero (a test stand's noise around its zero at ignition and tail-off) is
+    /// clipped: the curve flown is max(F(t), 0) of the linear curve through the points, with its
+    /// zero crossings added as knots, so that it stays piecewise linear with a knot at every
+    /// kink. The force is then RocketPy's, which flies max(thrust, 0) (`Flight.u_dot_generalized`,
+    /// `net_thrust = max(thrust + pressure_thrust, 0)`); the impulse and the mass flow are of the
+    /// clipped curve, where RocketPy integrates the signed one (decision 0015). [`Clipped`] says
+    /// how much was removed.
     ///
     /// The (0, 0) point is what both RocketPy (`Motor.import_eng` starts its point list with
     /// `[0, 0]`) and OpenRocket (`AbstractMotorLoader.finalizeThrustCurve`) add to a RASP curve:
@@ -71,9 +91,6 @@ impl ThrustCurve {
             if t < 0.0 {
                 return Err(invalid(format!("thrust_curve[{i}]"), format!("time {t} s is negative")));
             }
-            if f < 0.0 {
-                return Err(invalid(format!("thrust_curve[{i}]"), format!("thrust {f} N is negative")));
-            }
             if i > 0 && t <= points[i - 1].0 {
                 return Err(invalid(
                     format!("thrust_curve[{i}]"),
@@ -82,20 +99,16 @@ impl ThrustCurve {
             }
         }
         let prepend = points.first().is_some_and(|&(t, _)| t > 0.0);
-        let n = points.len() + usize::from(prepend);
-        if n < 2 {
+        if points.len() + usize::from(prepend) < 2 {
             return Err(invalid("thrust_curve", "needs at least two points (after a (0, 0) start is added)"));
         }
-        let mut t_s = Vec::with_capacity(n);
-        let mut f_n = Vec::with_capacity(n);
+        let mut given: Vec<(f64, f64)> = Vec::with_capacity(points.len() + 1);
         if prepend {
-            t_s.push(0.0);
-            f_n.push(0.0);
+            given.push((0.0, 0.0));
         }
-        for (t, f) in points {
-            t_s.push(t);
-            f_n.push(f);
-        }
+        given.extend(points);
+        let (t_s, f_n, clipped) = clip_negative(&given);
+        let n = t_s.len();
         let mut impulse_ns = Vec::with_capacity(n);
         impulse_ns.push(0.0);
         for i in 1..n {
@@ -106,7 +119,12 @@ impl ThrustCurve {
         let half_slope = (0..n - 1).map(|i| 0.5 * ((f_n[i + 1] - f_n[i]) / (t_s[i + 1] - t_s[i]))).collect();
         let total = impulse_ns[n - 1];
         let inv_total_ns = if total > 0.0 { 1.0 / total } else { 0.0 };
-        Ok(Self { t_s, f_n, impulse_ns, half_slope, inv_total_ns })
+        Ok(Self { t_s, f_n, impulse_ns, half_slope, inv_total_ns, clipped })
+    }
+
+    /// What clipping the curve's negative samples removed (none for a curve without any).
+    pub fn clipped(&self) -> Clipped {
+        self.clipped
     }
 
     /// The index i of the knot interval [t_i, t_{i+1}] holding `t_s` (clamped to the first and
@@ -166,6 +184,40 @@ impl ThrustCurve {
     }
 }
 
+/// max(F(t), 0) of the linear curve through `points` (times increasing): each negative thrust
+/// raised to zero and each sign change's zero crossing added as a knot, so that the result is
+/// again linear between knots; with the samples clipped and the impulse of the part below zero.
+fn clip_negative(points: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Clipped) {
+    let mut t_s = Vec::with_capacity(points.len());
+    let mut f_n = Vec::with_capacity(points.len());
+    let mut clipped = Clipped::default();
+    for (i, &(t, f)) in points.iter().enumerate() {
+        if i > 0 {
+            let (t0, f0) = points[i - 1];
+            let dt = t - t0;
+            if f0 <= 0.0 && f <= 0.0 {
+                clipped.impulse_ns -= 0.5 * (f0 + f) * dt;
+            } else if f0 < 0.0 || f < 0.0 {
+                // The line crosses zero at t0 + dt·f0/(f0 − f); the part below zero is the
+                // triangle on that side.
+                let tc = t0 + dt * (f0 / (f0 - f));
+                let below = if f0 < 0.0 { (f0, tc - t0) } else { (f, t - tc) };
+                clipped.impulse_ns -= 0.5 * below.0 * below.1;
+                if tc > t0 && tc < t {
+                    t_s.push(tc);
+                    f_n.push(0.0);
+                }
+            }
+        }
+        if f < 0.0 {
+            clipped.samples += 1;
+        }
+        t_s.push(t);
+        f_n.push(f.max(0.0));
+    }
+    (t_s, f_n, clipped)
+}
+
 /// How the propellant is laid out.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Propellant {
@@ -185,6 +237,10 @@ pub enum Propellant {
     /// RocketPy's `SolidMotor` grains (RocketPy 1.13.0 `SolidMotor`: BATES grains burning on
     /// the inner surface and both ends, regressing at one rate).
     Grains(Grains),
+    /// The propellant's mass, centre and inertia against time, as tabulated for a hybrid or
+    /// liquid motor whose propellant does not burn away in proportion to the impulse (decision
+    /// 0015): the mass flow is the table's, not −F/c.
+    Table(PropellantTable),
 }
 
 impl Propellant {
@@ -193,14 +249,17 @@ impl Propellant {
         match self {
             Propellant::Lumped { mass_kg, .. } => *mass_kg,
             Propellant::Grains(g) => g.initial_mass_kg(),
+            Propellant::Table(t) => t.mass_kg[0],
         }
     }
 
-    /// Centre of the propellant's mass, m forward of the nozzle exit (fixed in both layouts).
+    /// Centre of the propellant's mass at ignition, m forward of the nozzle exit (fixed for a
+    /// lumped or grain propellant; a table's moves, [`PropellantTable::at`]).
     pub fn cg_m(&self) -> f64 {
         match self {
             Propellant::Lumped { cg_m, .. } => *cg_m,
             Propellant::Grains(g) => g.cg_m,
+            Propellant::Table(t) => t.cg_m[0],
         }
     }
 
@@ -217,6 +276,195 @@ impl Propellant {
                 (mass_kg * (0.25 * r2 + length_m * length_m * (1.0 / 12.0)), 0.5 * mass_kg * r2)
             }
             Propellant::Grains(g) => g.inertia_kgm2(mass_kg),
+            // A table's inertia depends on the time, not the mass: `Motor::propellant_props`
+            // takes it from the table and never comes here.
+            Propellant::Table(_) => (0.0, 0.0),
+        }
+    }
+}
+
+/// The own inertia of a tabulated propellant, about its centre.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TableInertia {
+    /// (transverse, axial) at each of the table's times, kg·m², interpolated linearly.
+    Given(Vec<(f64, f64)>),
+    /// A uniform solid cylinder of the current mass, of this length and radius (m), as a lumped
+    /// propellant (where the table gives no inertia).
+    Cylinder {
+        /// Length, m.
+        length_m: f64,
+        /// Radius, m.
+        radius_m: f64,
+    },
+}
+
+/// A propellant tabulated against time from ignition (decision 0015): its mass (cubic Hermite
+/// between samples on the tabulated mass flow where one is given, linear otherwise), its centre
+/// and its own inertia (linear). Before the first time the first row holds and after the last
+/// the last, so propellant left at burnout stays aboard. Every time is a knot the flight stops
+/// at, so no kink of the interpolation lies inside a step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PropellantTable {
+    t_s: Vec<f64>,
+    mass_kg: Vec<f64>,
+    mdot_kg_s: Option<Vec<f64>>,
+    cg_m: Vec<f64>,
+    inertia: TableInertia,
+}
+
+/// The check of one column of a propellant table: its length and finite values.
+fn table_column(field: &str, v: &[f64], n: usize) -> Result<(), MotorError> {
+    if v.len() != n {
+        return Err(invalid(field, format!("has {} entries, the times have {n}", v.len())));
+    }
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(invalid(format!("{field}[{i}]"), "must be finite")),
+        None => Ok(()),
+    }
+}
+
+impl PropellantTable {
+    /// A table from times from ignition (s, at least two, strictly increasing from ≥ 0), the
+    /// propellant's mass at each (kg, ≥ 0, never increasing), optionally its mass flow (kg/s,
+    /// ≤ 0), its centre (m forward of the nozzle exit) and its inertia.
+    ///
+    /// A given mass flow must keep the Hermite cubic monotone between samples (Fritsch &
+    /// Carlson 1980, "Monotone piecewise cubic interpolation", SIAM J. Numer. Anal. 17(2),
+    /// the sufficient condition α² + β² ≤ 9 on the slopes over the secant), so the mass never
+    /// rises between samples.
+    pub fn new(
+        t_s: Vec<f64>,
+        mass_kg: Vec<f64>,
+        mdot_kg_s: Option<Vec<f64>>,
+        cg_m: Vec<f64>,
+        inertia: TableInertia,
+    ) -> Result<Self, MotorError> {
+        let n = t_s.len();
+        if n < 2 {
+            return Err(invalid("propellant.table.t_s", format!("needs at least two times, has {n}")));
+        }
+        for (i, &t) in t_s.iter().enumerate() {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(invalid(format!("propellant.table.t_s[{i}]"), "must be finite and not negative"));
+            }
+            if i > 0 && t <= t_s[i - 1] {
+                return Err(invalid(format!("propellant.table.t_s[{i}]"), "times must increase"));
+            }
+        }
+        table_column("propellant.table.mass_kg", &mass_kg, n)?;
+        table_column("propellant.table.cg_m", &cg_m, n)?;
+        for (i, &m) in mass_kg.iter().enumerate() {
+            if m < 0.0 {
+                return Err(invalid(format!("propellant.table.mass_kg[{i}]"), "must not be negative"));
+            }
+            if i > 0 && m > mass_kg[i - 1] {
+                return Err(invalid(
+                    format!("propellant.table.mass_kg[{i}]"),
+                    format!("{m} kg is more than the {} kg before it: a motor only loses mass", mass_kg[i - 1]),
+                ));
+            }
+        }
+        if !(mass_kg[0] > 0.0) {
+            return Err(invalid("propellant.table.mass_kg[0]", "the propellant at ignition must be positive"));
+        }
+        if let Some(md) = &mdot_kg_s {
+            table_column("propellant.table.mass_flow_kg_s", md, n)?;
+            if let Some(i) = md.iter().position(|&x| x > 0.0) {
+                return Err(invalid(format!("propellant.table.mass_flow_kg_s[{i}]"), "must not be positive"));
+            }
+            for i in 0..n - 1 {
+                let secant = (mass_kg[i + 1] - mass_kg[i]) / (t_s[i + 1] - t_s[i]);
+                let ok = if secant == 0.0 {
+                    md[i] == 0.0 && md[i + 1] == 0.0
+                } else {
+                    let (a, b) = (md[i] / secant, md[i + 1] / secant);
+                    a * a + b * b <= 9.0
+                };
+                if !ok {
+                    return Err(invalid(
+                        format!("propellant.table.mass_flow_kg_s[{i}]"),
+                        format!(
+                            "{} and {} kg/s do not fit the masses' fall of {secant} kg/s between t = {} and {} s (the mass would rise between samples)",
+                            md[i], md[i + 1], t_s[i], t_s[i + 1]
+                        ),
+                    ));
+                }
+            }
+        }
+        match &inertia {
+            TableInertia::Given(v) => {
+                if v.len() != n {
+                    return Err(invalid(
+                        "propellant.table.inertia_kg_m2",
+                        format!("has {} entries, the times have {n}", v.len()),
+                    ));
+                }
+                if let Some(i) = v.iter().position(|&(a, b)| !(a >= 0.0 && b >= 0.0 && a.is_finite() && b.is_finite()))
+                {
+                    return Err(invalid(
+                        format!("propellant.table.inertia_kg_m2[{i}]"),
+                        "must be finite and not negative",
+                    ));
+                }
+            }
+            TableInertia::Cylinder { length_m, radius_m } => {
+                check_non_negative("propellant.table.length_m", *length_m)?;
+                check_non_negative("propellant.table.radius_m", *radius_m)?;
+            }
+        }
+        Ok(Self { t_s, mass_kg, mdot_kg_s, cg_m, inertia })
+    }
+
+    /// The table's times, s from ignition (the knots a flight stops at).
+    pub fn times_s(&self) -> &[f64] {
+        &self.t_s
+    }
+
+    /// The propellant's mass (kg), mass flow (kg/s), centre (m forward of the nozzle exit) and
+    /// (transverse, axial) inertia about that centre at `t_s` after ignition.
+    pub fn at(&self, t_s: f64) -> (f64, f64, f64, (f64, f64)) {
+        let n = self.t_s.len();
+        let last = n - 1;
+        if t_s.is_nan() || t_s < self.t_s[0] || t_s > self.t_s[last] {
+            let i = if t_s.is_nan() || t_s < self.t_s[0] { 0 } else { last };
+            let m = self.mass_kg[i];
+            return (m, 0.0, self.cg_m[i], self.inertia_row(i, i, 0.0, m));
+        }
+        let i = (self.t_s.partition_point(|&x| x <= t_s) - 1).min(n - 2);
+        let h = self.t_s[i + 1] - self.t_s[i];
+        let s = (t_s - self.t_s[i]) / h;
+        let (m0, m1) = (self.mass_kg[i], self.mass_kg[i + 1]);
+        let (m, mdot) = match &self.mdot_kg_s {
+            // The cubic Hermite basis on [0, 1] (e.g. de Boor 1978, A Practical Guide to
+            // Splines, ch. IV): m = h00 m0 + h10 h ṁ0 + h01 m1 + h11 h ṁ1, and its derivative.
+            Some(md) => {
+                let (d0, d1) = (md[i], md[i + 1]);
+                let s2 = s * s;
+                let s3 = s2 * s;
+                let m = (2.0 * s3 - 3.0 * s2 + 1.0) * m0
+                    + (s3 - 2.0 * s2 + s) * h * d0
+                    + (-2.0 * s3 + 3.0 * s2) * m1
+                    + (s3 - s2) * h * d1;
+                let dm = ((6.0 * s2 - 6.0 * s) * m0 + (-6.0 * s2 + 6.0 * s) * m1) / h
+                    + (3.0 * s2 - 4.0 * s + 1.0) * d0
+                    + (3.0 * s2 - 2.0 * s) * d1;
+                (m.max(0.0), dm)
+            }
+            None => (m0 + s * (m1 - m0), (m1 - m0) / h),
+        };
+        let cg = self.cg_m[i] + s * (self.cg_m[i + 1] - self.cg_m[i]);
+        (m, mdot, cg, self.inertia_row(i, i + 1, s, m))
+    }
+
+    /// The inertia between rows i and j at fraction s, for the mass m.
+    fn inertia_row(&self, i: usize, j: usize, s: f64, m: f64) -> (f64, f64) {
+        match &self.inertia {
+            TableInertia::Given(v) => (v[i].0 + s * (v[j].0 - v[i].0), v[i].1 + s * (v[j].1 - v[i].1)),
+            // Solid cylinder (Beer & Johnston), as `Propellant::Lumped`.
+            TableInertia::Cylinder { length_m, radius_m } => {
+                let r2 = radius_m * radius_m;
+                (m * (0.25 * r2 + length_m * length_m * (1.0 / 12.0)), 0.5 * m * r2)
+            }
         }
     }
 }
@@ -463,8 +711,29 @@ impl Motor {
                 // size could still overflow it.
                 check_positive("propellant.grains", g.initial_mass_kg())?;
             }
+            // Checked when it was built (`PropellantTable::new`), but for its end: mass changes
+            // after burnout would not be flown (the mass properties are fixed once every motor
+            // has burnt out).
+            Propellant::Table(t) => {
+                let end = t.times_s()[t.times_s().len() - 1];
+                if end > self.burn_time_s() * (1.0 + 1e-12) {
+                    return Err(invalid(
+                        "propellant.table.t_s",
+                        format!("runs to {end} s, past the thrust curve's burnout at {} s", self.burn_time_s()),
+                    ));
+                }
+            }
         }
         Ok(())
+    }
+
+    /// The times the motor's interpolation has a kink at, s after ignition, beyond the thrust
+    /// curve's knots: a tabulated propellant's rows (the flight stops at each).
+    pub fn propellant_knots_s(&self) -> &[f64] {
+        match &self.propellant {
+            Propellant::Table(t) => t.times_s(),
+            _ => &[],
+        }
     }
 
     /// Burnout: the end of the thrust curve, s after ignition.
@@ -516,6 +785,12 @@ impl Motor {
 
     /// The propellant at `t_s` after ignition.
     pub fn propellant_at(&self, t_s: f64) -> PropellantState {
+        if let Propellant::Table(table) = &self.propellant {
+            let (mass_kg, mdot, cg_m, (it, ia)) = table.at(t_s);
+            // The table's flow while the motor burns; none outside the burn, as for −F/c.
+            let mdot_kg_s = if t_s > 0.0 && t_s < self.burn_time_s() { mdot } else { 0.0 };
+            return PropellantState { mass_kg, mdot_kg_s, cg_m, inertia_transverse_kgm2: it, inertia_axial_kgm2: ia };
+        }
         let m0 = self.propellant.initial_mass_kg();
         let mass_kg = self.propellant_mass_kg(t_s);
         let mdot_kg_s = if t_s > 0.0 && t_s < self.burn_time_s() {
@@ -537,6 +812,9 @@ impl Motor {
     /// without the flow rate and the inertia, for the mass properties' differences.
     #[inline]
     pub fn propellant_mass_kg(&self, t_s: f64) -> f64 {
+        if let Propellant::Table(table) = &self.propellant {
+            return table.at(t_s).0;
+        }
         let m0 = self.propellant.initial_mass_kg();
         if t_s <= 0.0 {
             m0
@@ -556,6 +834,10 @@ impl Motor {
     /// inertia about that centre at `t_s` after ignition: `propellant_at` without the flow.
     #[inline]
     pub(crate) fn propellant_props(&self, t_s: f64) -> (f64, f64, (f64, f64)) {
+        if let Propellant::Table(table) = &self.propellant {
+            let (m, _, cg, inertia) = table.at(t_s);
+            return (m, cg, inertia);
+        }
         let mass_kg = self.propellant_mass_kg(t_s);
         (mass_kg, self.propellant.cg_m(), self.propellant.inertia_kgm2(mass_kg))
     }
@@ -693,9 +975,6 @@ pub fn parse_eng(bytes: &[u8]) -> Result<Vec<EngMotor>, MotorError> {
                 if t < 0.0 {
                     return Err(MotorError::Eng { line, reason: format!("time {t} s is negative") });
                 }
-                if f < 0.0 {
-                    return Err(MotorError::Eng { line, reason: format!("thrust {f} N is negative") });
-                }
                 match motor.points.last().copied() {
                     Some((t_prev, f_prev)) if t <= t_prev => {
                         if t == t_prev && f == f_prev {
@@ -809,7 +1088,10 @@ mod tests {
         assert!(ThrustCurve::new(vec![(0.5, 1.0)]).is_ok(), "one point after 0 gains (0, 0)");
         assert!(ThrustCurve::new(vec![]).is_err());
         assert!(ThrustCurve::new(vec![(0.0, 1.0), (0.0, 2.0)]).is_err());
-        assert!(ThrustCurve::new(vec![(0.0, 1.0), (1.0, -2.0)]).is_err());
+        // A negative sample is clipped, not refused (decision 0015): the crossing at 1/3 s is a knot.
+        let clipped = ThrustCurve::new(vec![(0.0, 1.0), (1.0, -2.0)]).unwrap();
+        assert_eq!(clipped.knots_s(), &[0.0, 1.0 / 3.0, 1.0]);
+        assert_eq!(clipped.thrusts_n(), &[1.0, 0.0, 0.0]);
         assert!(ThrustCurve::new(vec![(-1.0, 1.0), (1.0, 2.0)]).is_err());
         assert!(ThrustCurve::new(vec![(0.0, f64::NAN), (1.0, 2.0)]).is_err());
         let err = ThrustCurve::new(vec![(0.0, 0.0), (1.0, 2.0), (0.5, 1.0)]).unwrap_err();

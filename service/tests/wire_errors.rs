@@ -126,3 +126,43 @@ fn site_height_above_sea_level_or_the_ellipsoid() {
     e["environment"].as_object_mut().unwrap().remove("ellipsoidal_height_m");
     assert_eq!(build_err(e), "environment.elevation_m: required (or ellipsoidal_height_m)");
 }
+
+/// The real-flight features on the wire (issue 9): a motor whose propellant is a table against
+/// time, air brakes on a schedule and a trigger on conditions build, and their errors name the
+/// field: a table that gains mass, one given with a lumped propellant's fields, air brakes whose
+/// levels do not increase, and a trigger with no condition.
+#[test]
+fn real_flight_features_build_and_name_their_fields() {
+    let table = json!({"t_s": [0.0, 1.0, 2.0], "mass_kg": [1.0, 0.5, 0.0], "cg_m": [0.4, 0.35, 0.3],
+                       "inertia_kg_m2": [[0.02, 0.001], [0.01, 0.0005], [0.0, 0.0]]});
+    let brakes = json!([{"levels": [0.0, 1.0], "mach": [0.0, 1.0], "cd": [[0.0, 0.0], [1.2, 1.4]],
+                         "reference_area_m2": 0.01, "mode": "add", "schedule": [[0.0, 0.0], [5.0, 1.0]],
+                         "controller_rate_hz": 10.0}]);
+    let mut v = example();
+    v["motors"][0]["propellant_table"] = table.clone();
+    v["motors"][0]["propellant_mass_kg"] = Value::Null;
+    v["air_brakes"] = brakes.clone();
+    v["parachutes"][0]["trigger"] = json!({"conditions": {"vertical_speed_below_m_s": 5.0, "height_above_m": 200.0}});
+    let f: Flight = serde_json::from_value(v.clone()).expect("parses");
+    let sim = f.build().expect("builds");
+    assert_eq!(sim.air_brakes.len(), 1);
+    assert!((sim.air_brakes[0].level_at(2.55) - 0.5).abs() < 1e-12, "the schedule's 0.5 at the tick 2.5 s");
+
+    let mut bad = v.clone();
+    bad["motors"][0]["propellant_table"]["mass_kg"] = json!([1.0, 1.2, 0.0]);
+    let e = build_err(bad);
+    assert!(e.starts_with("motors[0].propellant_table.mass_kg[1]: 1.2 kg is more than"), "{e}");
+
+    let mut bad = v.clone();
+    bad["motors"][0]["propellant_mass_kg"] = json!(1.0);
+    assert_eq!(build_err(bad), "motors[0].propellant_mass_kg: not with propellant_table, which gives the propellant");
+
+    let mut bad = v.clone();
+    bad["air_brakes"][0]["levels"] = json!([0.0, 0.0]);
+    assert_eq!(build_err(bad), "air_brakes[0].levels[1]: must increase");
+
+    let mut bad = v;
+    bad["parachutes"][0]["trigger"] = json!({"conditions": {}});
+    let e = build_err(bad);
+    assert!(e.starts_with("parachutes[0].trigger.conditions: needs"), "{e}");
+}

@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod measure;
+pub mod real;
 pub mod report;
 pub mod rocketpy;
 pub mod sources;
@@ -73,8 +74,68 @@ pub struct VariantFile {
     pub path: PathBuf,
 }
 
+/// A case or variant that could not be compared, and why: a line of the report while the others
+/// still fly.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Failure {
+    /// The case.
+    pub case: String,
+    /// The variant, when the failure is of one variant and not of the whole case.
+    pub variant: Option<String>,
+    /// Why, naming the field or file.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.variant {
+            Some(v) => write!(f, "{} {}: not compared: {}", self.case, v, self.reason),
+            None => write!(f, "{}: not compared: {}", self.case, self.reason),
+        }
+    }
+}
+
+/// Every comparison that could be made, and a line for each case or variant that could not.
+#[derive(Clone, Debug, Default)]
+pub struct Run {
+    /// The comparisons, in case and variant order.
+    pub comparisons: Vec<report::Comparison>,
+    /// What could not be compared.
+    pub failures: Vec<Failure>,
+}
+
+/// The names of the `<case>_inputs.json` files in `dir`, sorted.
+pub fn input_files(dir: &Path) -> Result<Vec<PathBuf>, ValidateError> {
+    let read_err = |e: std::io::Error| ValidateError::Read { path: dir.display().to_string(), reason: e.to_string() };
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(read_err)?
+        .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
+        .filter(|n| n.ends_with("_inputs.json"))
+        .collect();
+    names.sort();
+    Ok(names.into_iter().map(|n| dir.join(n)).collect())
+}
+
+/// The case name of an inputs file (`calisto` for `calisto_inputs.json`).
+pub fn case_name(path: &Path) -> String {
+    let file = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+    file.strip_suffix("_inputs.json").unwrap_or(file).to_string()
+}
+
 /// Every case in `dir` (sorted by name) with the variants found beside it (sorted).
-pub fn discover(dir: &Path) -> Result<Vec<(rocketpy::Case, Vec<VariantFile>)>, ValidateError> {
+pub fn discover(dir: &Path) -> Result<Vec<CaseVariants>, ValidateError> {
+    let (found, failures) = discover_all(dir)?;
+    match failures.into_iter().next() {
+        Some(f) => Err(ValidateError::Read { path: f.case, reason: f.reason }),
+        None => Ok(found),
+    }
+}
+
+/// A case with the variants found beside it.
+pub type CaseVariants = (rocketpy::Case, Vec<VariantFile>);
+
+/// Every case in `dir` that reads, with its variants, and a failure for each that does not.
+pub fn discover_all(dir: &Path) -> Result<(Vec<CaseVariants>, Vec<Failure>), ValidateError> {
     let read_err = |e: std::io::Error| ValidateError::Read { path: dir.display().to_string(), reason: e.to_string() };
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .map_err(read_err)?
@@ -82,8 +143,15 @@ pub fn discover(dir: &Path) -> Result<Vec<(rocketpy::Case, Vec<VariantFile>)>, V
         .collect();
     names.sort();
     let mut out = Vec::new();
+    let mut failures = Vec::new();
     for n in names.iter().filter(|n| n.ends_with("_inputs.json")) {
-        let case = rocketpy::Case::load(&dir.join(n))?;
+        let case = match rocketpy::Case::load(&dir.join(n)) {
+            Ok(c) => c,
+            Err(e) => {
+                failures.push(Failure { case: case_name(&dir.join(n)), variant: None, reason: e.to_string() });
+                continue;
+            }
+        };
         let prefix = format!("{}_", case.name);
         let mut variants = Vec::new();
         for f in &names {
@@ -101,7 +169,7 @@ pub fn discover(dir: &Path) -> Result<Vec<(rocketpy::Case, Vec<VariantFile>)>, V
         }
         out.push((case, variants));
     }
-    Ok(out)
+    Ok((out, failures))
 }
 
 /// Flies one variant of a case and compares it with RocketPy's results.
@@ -143,20 +211,35 @@ pub fn run_dir(dir: &Path) -> Result<Vec<report::Comparison>, ValidateError> {
 }
 
 /// Every comparison of every case in `dir`, in order; with `dump`, each converted flight is also
-/// written there as `<case>_<variant>.flight.json`, the JSON `hpr fly` reads.
+/// written there as `<case>_<variant>.flight.json`, the JSON `hpr fly` reads. The first case or
+/// variant that cannot be compared is the error (`run_report` gives every one as a line).
 pub fn run_dir_dumping(dir: &Path, dump: Option<&Path>) -> Result<Vec<report::Comparison>, ValidateError> {
+    let run = run_report(dir, dump)?;
+    match run.failures.into_iter().next() {
+        Some(f) => Err(ValidateError::Build { reason: f.to_string() }),
+        None => Ok(run.comparisons),
+    }
+}
+
+/// Every comparison that can be made of the cases in `dir`, and a failure line for each case or
+/// variant that cannot (a field with no hpr form, a file missing, a flight that fails), so that
+/// one bad case does not stop the others.
+pub fn run_report(dir: &Path, dump: Option<&Path>) -> Result<Run, ValidateError> {
+    let (cases, mut failures) = discover_all(dir)?;
     let mut out = Vec::new();
-    for (case, variants) in discover(dir)? {
+    for (case, variants) in cases {
         for v in &variants {
-            let (c, converted) = compare_converted(&case, v).map_err(|e| match e {
-                ValidateError::Build { reason } => {
-                    ValidateError::Build { reason: format!("{} {}: {reason}", case.name, v.variant) }
+            let (c, converted) = match compare_converted(&case, v) {
+                Ok(x) => x,
+                Err(e) => {
+                    failures.push(Failure {
+                        case: case.name.clone(),
+                        variant: Some(v.variant.clone()),
+                        reason: e.to_string(),
+                    });
+                    continue;
                 }
-                ValidateError::Flight { reason } => {
-                    ValidateError::Flight { reason: format!("{} {}: {reason}", case.name, v.variant) }
-                }
-                other => other,
-            })?;
+            };
             if let Some(d) = dump {
                 let path = d.join(format!("{}_{}.flight.json", case.name, v.variant));
                 let write_err = |reason: String| ValidateError::Read { path: path.display().to_string(), reason };
@@ -166,5 +249,6 @@ pub fn run_dir_dumping(dir: &Path, dump: Option<&Path>) -> Result<Vec<report::Co
             out.push(c);
         }
     }
-    Ok(out)
+    failures.sort_by(|a, b| (&a.case, &a.variant).cmp(&(&b.case, &b.variant)));
+    Ok(Run { comparisons: out, failures })
 }

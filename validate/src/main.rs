@@ -5,7 +5,13 @@
 //! and prints each metric beside RocketPy's; the exit code is 1 when a scored metric fails and
 //! 2 when a case cannot be compared (a file missing, or not what RocketPy flew). With
 //! `--dump-flights OUT`, each converted flight is written to OUT as
-//! `<case>_<variant>.flight.json`, which `hpr fly FILE` flies.
+//! `<case>_<variant>.flight.json`, which `hpr fly FILE` flies. A case or variant that cannot be
+//! compared is a line naming the field and the reason (on stderr), the others still fly, and the
+//! exit code is then 2.
+//!
+//! `hpr-validate real-flights --cases DIR [--json | --markdown] [--computed-drag]` puts hpr's
+//! apogee beside RocketPy's and the measured one for every case with a measured apogee
+//! (`docs/real-flights.md`).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -13,6 +19,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use hpr_validate::real::{self, DragSource};
 use hpr_validate::report;
 
 #[derive(Parser)]
@@ -40,6 +47,21 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         dump_flights: Option<PathBuf>,
     },
+    /// hpr's apogee against the measured one and RocketPy's, for every case with a measured apogee.
+    RealFlights {
+        /// The directory of `<case>_inputs.json`, RocketPy's results and `measured_data_summary.json`.
+        #[arg(long)]
+        cases: PathBuf,
+        /// One JSON object a line, per case and drag.
+        #[arg(long, conflicts_with = "markdown")]
+        json: bool,
+        /// The Markdown of docs/real-flights.md.
+        #[arg(long)]
+        markdown: bool,
+        /// Also fly hpr on its own drag computed from the geometry (`"drag": "computed"` rows).
+        #[arg(long)]
+        computed_drag: bool,
+    },
 }
 
 fn run(cli: Cli) -> anyhow::Result<bool> {
@@ -48,9 +70,17 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
             if let Some(d) = &dump_flights {
                 std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
             }
-            let all = hpr_validate::run_dir_dumping(&cases, dump_flights.as_deref())
+            let run = hpr_validate::run_report(&cases, dump_flights.as_deref())
                 .with_context(|| format!("comparing the cases in {}", cases.display()))?;
-            anyhow::ensure!(!all.is_empty(), "no <case>_inputs.json with variants in {}", cases.display());
+            for f in &run.failures {
+                eprintln!("{f}");
+            }
+            let all = run.comparisons;
+            anyhow::ensure!(
+                !all.is_empty() || !run.failures.is_empty(),
+                "no <case>_inputs.json with variants in {}",
+                cases.display()
+            );
             // Written through one locked handle, so that a closed pipe is an error, not a panic.
             let mut out = std::io::stdout().lock();
             if json {
@@ -65,7 +95,40 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
                 }
             }
             out.flush()?;
+            anyhow::ensure!(run.failures.is_empty(), "{} case variants could not be compared", run.failures.len());
             Ok(all.iter().all(|c| c.passes()))
+        }
+        Command::RealFlights { cases, json, markdown, computed_drag } => {
+            let mut drags = vec![DragSource::Shipped];
+            if computed_drag {
+                drags.push(DragSource::Computed);
+            }
+            let (rows, failures) =
+                real::run(&cases, &drags).with_context(|| format!("flying the real flights in {}", cases.display()))?;
+            anyhow::ensure!(
+                !rows.is_empty() || !failures.is_empty(),
+                "no case with a measured apogee in {}",
+                cases.display()
+            );
+            let mut out = std::io::stdout().lock();
+            if json {
+                for r in &rows {
+                    writeln!(out, "{}", serde_json::to_string(r)?)?;
+                }
+                for f in &failures {
+                    eprintln!("{f}");
+                }
+                for s in real::summaries(&rows) {
+                    eprintln!("{}", serde_json::to_string(&s)?);
+                }
+            } else if markdown {
+                write!(out, "{}", real::markdown(&rows, &failures))?;
+            } else {
+                write!(out, "{}", real::plain_table(&rows, &failures))?;
+            }
+            out.flush()?;
+            anyhow::ensure!(failures.is_empty(), "{} cases could not be flown", failures.len());
+            Ok(true)
         }
     }
 }

@@ -26,9 +26,10 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use hpr_service::wire::{
-    AeroSpec, BodyTubeSpec, CdSpec, ComponentSpec, EnvironmentSpec, FinSetSpec, Flight, GrainsSpec, GravitySpec,
-    LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec,
-    RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
+    AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeModeSpec, CdSpec, ComponentSpec, EnvironmentSpec,
+    FinSetSpec, Flight, GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec,
+    NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec,
+    SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -109,6 +110,20 @@ pub struct Converted {
     /// The centre of dry mass's height above the site on the pad, m: what the flight's height
     /// triggers add to RocketPy's.
     pub trigger_lift_m: f64,
+    /// Whether the environment flown is a weather profile (`real`: a table atmosphere and wind
+    /// against height) or RocketPy's standard atmosphere with a constant wind.
+    pub weather: Weather,
+}
+
+/// What air a converted flight flies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Weather {
+    /// The environment's `profile`: the day's atmosphere and wind as RocketPy took them from the
+    /// example's weather, flown as hpr's table atmosphere and wind.
+    Real,
+    /// RocketPy's ISA at the site with the environment's constant wind.
+    Isa,
 }
 
 impl Case {
@@ -150,6 +165,9 @@ impl Case {
     pub fn convert(&self, drag: DragVariant, environment: &str) -> Result<Converted, ValidateError> {
         let doc = &self.inputs;
         let rocket = &doc["rocket"];
+        let env = doc["environments"]
+            .get(environment)
+            .ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
         let sigma = match self.str_at(rocket, "/coordinate_system_orientation")? {
             "tail_to_nose" => 1.0,
             "nose_to_tail" => -1.0,
@@ -216,14 +234,7 @@ impl Case {
                     // engine/tests/val_rocketpy_barrowman.rs, which checks the slopes it gives).
                     let slope = match s.get("airfoil").filter(|a| !a.is_null()) {
                         None => None,
-                        Some(a) => {
-                            let p = |i: usize, j: usize| self.num_at(a, &format!("/table_as_loaded/{i}/{j}"));
-                            let per = (p(1, 1)? - p(0, 1)?) / (p(1, 0)? - p(0, 0)?);
-                            Some(match a["angle_unit"].as_str() {
-                                Some("degrees") => per * 180.0 / PI,
-                                _ => per,
-                            })
-                        }
+                        Some(a) => Some(self.airfoil_slope(a, &format!("{path}/airfoil"))?),
                     };
                     placed.push((
                         at,
@@ -356,7 +367,9 @@ impl Case {
                 .collect()
         };
         let mach = numbers(&dv["mach"], "drag_variants.effective_cd_sampled_from_rocketpy.mach")?;
-        let mut drag_checks: Vec<(usize, bool, Vec<f64>)> = Vec::new(); // (input index, power on, sampled C_D)
+        // (input index, power on, sampled C_D, the sampled table to fly if the file differs)
+        type DragCheck = (usize, bool, Vec<f64>, Vec<[f64; 2]>);
+        let mut drag_checks: Vec<DragCheck> = Vec::new();
         let mut inputs: Vec<InputSource> = Vec::new();
         let mut drag_specs = Vec::new();
         for (which, input, power_on) in [("power_off", "power_off_drag", false), ("power_on", "power_on_drag", true)] {
@@ -375,11 +388,21 @@ impl Case {
             match sources::is_drag_file(decl) {
                 Some(rel) => {
                     let (path, bytes) = sources::read_named(&self.name, &self.data_root, rel)?;
-                    let rows = sources::drag_rows(&sources::latin1(&bytes))
+                    let raw = sources::drag_rows(&sources::latin1(&bytes))
                         .map_err(|reason| ValidateError::Read { path: path.display().to_string(), reason })?;
-                    drag_specs.push(CdSpec::Table(rows));
-                    drag_checks.push((inputs.len(), power_on, cd));
-                    inputs.push(InputSource { input, file: Some(rel.to_string()), note: "read".into(), check: None });
+                    // RocketPy sorts a table by its first column (`Function.set_source`, argsort)
+                    // and interpolates between neighbours; hpr's tables need strictly increasing
+                    // Mach numbers, so rows repeating a Mach number keep the first.
+                    let (rows, note) = sources::sorted_rows(raw);
+                    let rows: Vec<[f64; 2]> = rows.into_iter().map(|(m, c)| [m, c]).collect();
+                    drag_specs.push(CdSpec::Table(rows.clone()));
+                    drag_checks.push((
+                        inputs.len(),
+                        power_on,
+                        cd.clone(),
+                        mach.iter().zip(&cd).map(|(&m, &c)| [m, c]).collect(),
+                    ));
+                    inputs.push(InputSource { input, file: Some(rel.to_string()), note, check: None });
                 }
                 None => {
                     let rows: Vec<[f64; 2]> = mach.iter().zip(&cd).map(|(&m, &c)| [m, c]).collect();
@@ -413,22 +436,52 @@ impl Case {
         let thrust_index = inputs.len();
         inputs.push(thrust_source);
 
-        // Parachutes: 'apogee', or a height above the ground on the way down.
+        // Parachutes: 'apogee', a height above the ground on the way down, or conditions on the
+        // vertical speed and the height above sea level (a trigger function recorded in
+        // structured form: `vz_below_m_s`, `z_asl_above_m`).
+        let elevation = self.num_at(env, "/elevation_m")?;
         let mut parachutes = Vec::new();
         let mut trigger_heights_m = Vec::new();
+        // Each parachute's place in the order they open: apogee and condition triggers (which
+        // fire about apogee) first, then height triggers from the highest down.
+        let mut rank = Vec::new();
         for (k, p) in rocket["parachutes"].as_array().map(Vec::as_slice).unwrap_or(&[]).iter().enumerate() {
             let path = format!("/rocket/parachutes/{k}");
-            let (trigger, h) = match &p["trigger"] {
-                Value::String(s) if s == "apogee" => (TriggerSpec::Apogee, None),
+            let (trigger, h, r) = match &p["trigger"] {
+                Value::String(s) if s == "apogee" => (TriggerSpec::Apogee, None, f64::INFINITY),
                 Value::Number(n) => {
                     let h = n.as_f64().unwrap_or(f64::NAN);
-                    (TriggerSpec::HeightM(h), Some(h))
+                    (TriggerSpec::HeightM(h), Some(h), h)
+                }
+                Value::Object(o) if o.contains_key("vz_below_m_s") || o.contains_key("z_asl_above_m") => {
+                    let num = |key: &str| -> Result<Option<f64>, ValidateError> {
+                        match o.get(key) {
+                            None | Some(Value::Null) => Ok(None),
+                            Some(v) => v
+                                .as_f64()
+                                .map(Some)
+                                .ok_or_else(|| self.field_err(&format!("{path}/trigger/{key}"), "not a number")),
+                        }
+                    };
+                    // RocketPy's heights are of the centre of dry mass above sea level, which it
+                    // starts at the site's elevation: z − elevation above its launch height,
+                    // raised below like the height triggers.
+                    let above = num("z_asl_above_m")?.map(|z| z - elevation);
+                    (
+                        TriggerSpec::Conditions {
+                            vertical_speed_below_m_s: num("vz_below_m_s")?,
+                            height_above_m: above,
+                        },
+                        above,
+                        f64::INFINITY,
+                    )
                 }
                 other => {
                     return Err(self.field_err(&format!("{path}/trigger"), format!("trigger {other} has no hpr form")))
                 }
             };
             trigger_heights_m.push(h);
+            rank.push(r);
             parachutes.push(ParachuteSpec {
                 name: self.str_at(p, "/name")?.to_string(),
                 cd_s_m2: self.num_at(p, "/cd_s_m2")?,
@@ -441,13 +494,11 @@ impl Case {
         // parachute's C_D·S alone (RocketPy 1.13.0 `Flight.u_dot_parachute` takes
         // `self.parachute_cd_s`, set from the parachute whose event began the phase), so a main
         // replaces the drogue. hpr sums the drag areas of every open parachute. Each parachute is
-        // therefore given its C_D·S less those that open before it, in the order they open
-        // (apogee first, then height triggers from the highest down), so that the sum hpr flies
-        // is RocketPy's area at every moment. A later parachute smaller than an earlier one has
-        // no such form and is refused.
+        // therefore given its C_D·S less those that open before it, in the order they open, so
+        // that the sum hpr flies is RocketPy's area at every moment. A later parachute smaller
+        // than an earlier one has no such form and is refused.
         let mut order: Vec<usize> = (0..parachutes.len()).collect();
-        let rank = |k: usize| trigger_heights_m[k].unwrap_or(f64::INFINITY);
-        order.sort_by(|&i, &j| rank(j).total_cmp(&rank(i)));
+        order.sort_by(|&i, &j| rank[j].total_cmp(&rank[i]));
         let mut open_before = 0.0;
         for &k in &order {
             let own = parachutes[k].cd_s_m2;
@@ -462,43 +513,14 @@ impl Case {
             open_before = own;
         }
 
-        // The environment.
-        let env = doc["environments"]
-            .get(environment)
-            .ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
-        let gravity_text = self.str_at(env, "/gravity_model")?.to_lowercase();
-        // Somigliana is hpr's WGS84 normal gravity. A declared constant (NDRT 2020's 9.81 m/s²) keeps
-        // RocketPy's Coriolis terms (`Flight.u_dot_generalized`, `- 2 (w_earth × v)`), so it is
-        // flown on the turning WGS84 Earth with gravity of that magnitude along the normal.
-        let gravity = if gravity_text.contains("somigliana") {
-            GravitySpec::Normal
-        } else if gravity_text.contains("constant") {
-            GravitySpec::Constant(self.num_at(env, "/gravity_at_ground_m_s2")?)
-        } else {
-            return Err(self.field_err("environments.gravity_model", format!("unknown gravity {gravity_text:?}")));
-        };
-        let environment = EnvironmentSpec {
-            latitude_deg: self.num_at(env, "/latitude_deg")?,
-            longitude_deg: self.num_at(env, "/longitude_deg")?,
-            elevation_m: Some(self.num_at(env, "/elevation_m")?),
-            ellipsoidal_height_m: None,
-            // RocketPy has no geoid: its heights above sea level are the ellipsoidal heights its
-            // gravity formula takes (as engine/tests/val_rocketpy_environment.rs).
-            geoid_undulation_m: 0.0,
-            gravity,
-            earth_rotation: true,
-            atmosphere: Default::default(),
-            wind: WindSpec::Constant {
-                east_m_s: self.num_at(env, "/wind_u_east_m_s")?,
-                north_m_s: self.num_at(env, "/wind_v_north_m_s")?,
-            },
-        };
+        let (environment, weather) = self.environment(env)?;
         let launch = LaunchSpec {
             rail_length_m: rail_length,
             inclination_deg: self.num_at(doc, "/flight_kwargs/inclination")?,
             heading_deg: self.num_at(doc, "/flight_kwargs/heading")?,
             friction: 0.0,
         };
+        let air_brakes = self.air_brakes(rocket)?;
         let mut flight = Flight {
             rocket: RocketSpec {
                 components,
@@ -508,25 +530,36 @@ impl Case {
             },
             motors: vec![motor],
             parachutes,
+            air_brakes,
             environment,
             launch,
             settings: SettingsSpec::default(),
         };
 
         // Built as a user's flight is built, then checked: every file read against what RocketPy
-        // flew (crate::sources), on the curves and tables the wire made of it.
-        let sim = flight.build().map_err(|e| ValidateError::Build { reason: e.to_string() })?;
-        let mismatch = |rel: &Option<String>, reason: String| ValidateError::CrossCheck {
-            case: self.name.clone(),
-            file: rel.as_deref().map(|r| self.data_root.join(r).display().to_string()).unwrap_or_default(),
-            reason,
-        };
-        for (k, power_on, cd) in drag_checks {
+        // flew (crate::sources), on the curves and tables the wire made of it. A file that does not
+        // give what RocketPy flew (a table whose repeated Mach numbers RocketPy orders otherwise,
+        // a reshaping hpr does not reproduce) is replaced by the normalized field, and the note
+        // says by how much it differed.
+        let build = |f: &Flight| f.build().map_err(|e| ValidateError::Build { reason: e.to_string() });
+        let mut sim = build(&flight)?;
+        let mut rebuild = false;
+        for (k, power_on, cd, sampled) in drag_checks {
             let check = sources::check_drag(&sim, power_on, &mach, &cd);
             if let Some(why) = check.failure() {
-                return Err(mismatch(&inputs[k].file, format!("{}: {why}", inputs[k].input)));
+                let aero = &mut flight.rocket.aerodynamics;
+                if power_on {
+                    aero.power_on_drag = Some(CdSpec::Table(sampled));
+                } else {
+                    aero.power_off_drag = Some(CdSpec::Table(sampled));
+                }
+                inputs[k].note =
+                    format!("{}; the file, as read, {why}: RocketPy's sampled table flown", inputs[k].note);
+                inputs[k].file = None;
+                rebuild = true;
+            } else {
+                inputs[k].check = Some(check);
             }
-            inputs[k].check = Some(check);
         }
         if inputs[thrust_index].file.is_some() {
             let built = &sim
@@ -539,9 +572,26 @@ impl Case {
             let check = sources::check_thrust(built, &rocketpy_points, rocket["motor"]["total_impulse_Ns"].as_f64())
                 .map_err(|reason| self.field_err("rocket.motor.thrust_curve_as_used_by_rocketpy", reason))?;
             if let Some(why) = check.failure() {
-                return Err(mismatch(&inputs[thrust_index].file, format!("thrust: {why}")));
+                let points = sources::sorted_rows(rocketpy_points.clone()).0;
+                flight.motors[0].thrust = ThrustSpec::Points(points.iter().map(|&(t, f)| [t, f]).collect());
+                let i = &mut inputs[thrust_index];
+                i.note = format!("{}; the file, as read, {why}: RocketPy's curve as used flown", i.note);
+                i.file = None;
+                rebuild = true;
+            } else {
+                inputs[thrust_index].check = Some(check);
             }
-            inputs[thrust_index].check = Some(check);
+        }
+        if rebuild {
+            sim = build(&flight)?;
+        }
+        let clipped = sim.vehicle.motors[0].motor.curve.clipped();
+        if clipped.samples > 0 {
+            let i = &mut inputs[thrust_index];
+            i.note = format!(
+                "{}; {} samples below zero clipped to zero (thrust flown max(F, 0), as RocketPy's net thrust; {:.3e} N·s of negative impulse left out of the mass flow)",
+                i.note, clipped.samples, clipped.impulse_ns
+            );
         }
 
         // RocketPy's trigger heights are heights of the centre of dry mass above its launch height;
@@ -550,16 +600,259 @@ impl Case {
         let earth = &sim.env.earth;
         let lift = earth.height_m(&crate::measure::dry_cg_on_pad(&sim)) - earth.site().h_m;
         for (p, h) in flight.parachutes.iter_mut().zip(&trigger_heights_m) {
-            if let Some(h) = h {
-                p.trigger = TriggerSpec::HeightM(h + lift);
+            match (&mut p.trigger, h) {
+                (TriggerSpec::HeightM(t), Some(h)) => *t = h + lift,
+                (TriggerSpec::Conditions { height_above_m: Some(t), .. }, Some(h)) => *t = h + lift,
+                _ => {}
             }
         }
-        Ok(Converted { flight, inputs, rail_exit_travel_m: rail_exit_travel, trigger_heights_m, trigger_lift_m: lift })
+        Ok(Converted {
+            flight,
+            inputs,
+            rail_exit_travel_m: rail_exit_travel,
+            trigger_heights_m,
+            trigger_lift_m: lift,
+            weather,
+        })
     }
 
-    /// The motor: RocketPy's `SolidMotor` (BATES grains) or `GenericMotor` (a lumped cylinder of
-    /// propellant filling its chamber, RocketPy 1.13.0 `GenericMotor`); where its thrust came
-    /// from; and RocketPy's curve as used, which that thrust is checked against.
+    /// An airfoil's section lift slope, per radian, as RocketPy takes it: the slope at 1e-3 of
+    /// its lift curve interpolated linearly (`Fins.evaluate_lift_coefficient`,
+    /// `differentiate_complex_step(x=1e-3)` on a linear `Function`, then × 180/π for a curve in
+    /// degrees), i.e. the slope of the segment that holds 1e-3. The curve is the case's
+    /// `table_as_loaded`, the file `source_file` names, or the airfoil itself as a list of
+    /// points; `angle_unit` (default radians) is its angle's unit.
+    fn airfoil_slope(&self, a: &Value, path: &str) -> Result<f64, ValidateError> {
+        let pairs = |v: &Value, field: &str| -> Result<Vec<(f64, f64)>, ValidateError> {
+            v.as_array()
+                .ok_or_else(|| self.field_err(field, "not a list of points"))?
+                .iter()
+                .map(|p| match (p.get(0).and_then(Value::as_f64), p.get(1).and_then(Value::as_f64)) {
+                    (Some(x), Some(y)) => Ok((x, y)),
+                    _ => Err(self.field_err(field, "a point is not two numbers")),
+                })
+                .collect()
+        };
+        let (mut points, unit) = match a {
+            Value::Array(_) => (pairs(a, path)?, None),
+            Value::Object(o) => {
+                let unit = o.get("angle_unit").and_then(Value::as_str);
+                let points = match (o.get("table_as_loaded").filter(|v| !v.is_null()), o.get("source_file")) {
+                    (Some(t), _) => pairs(t, &format!("{path}/table_as_loaded"))?,
+                    (None, Some(Value::String(rel))) => {
+                        let (file, bytes) = sources::read_named(&self.name, &self.data_root, rel)?;
+                        sources::drag_rows(&sources::latin1(&bytes))
+                            .map_err(|reason| ValidateError::Read { path: file.display().to_string(), reason })?
+                    }
+                    _ => return Err(self.field_err(path, "neither table_as_loaded nor source_file")),
+                };
+                (points, unit)
+            }
+            _ => return Err(self.field_err(path, "not a table or an object")),
+        };
+        points.sort_by(|p, q| p.0.total_cmp(&q.0));
+        if points.len() < 2 {
+            return Err(self.field_err(path, "needs at least two points"));
+        }
+        // The segment bisect_left puts 1e-3 in: its right end is the first point at or after it.
+        let k = points.iter().position(|p| p.0 >= 1e-3).unwrap_or(points.len() - 1).max(1);
+        let (p0, p1) = (points[k - 1], points[k]);
+        if p1.0 <= p0.0 {
+            return Err(self.field_err(path, "repeats an angle where its slope is taken"));
+        }
+        let per = (p1.1 - p0.1) / (p1.0 - p0.0);
+        match unit {
+            None | Some("radians") => Ok(per),
+            Some("degrees") => Ok(per * 180.0 / PI),
+            Some(other) => Err(self.field_err(&format!("{path}/angle_unit"), format!("unknown unit {other:?}"))),
+        }
+    }
+
+    /// The environment: the site and gravity, and either the `profile` of a weather variant (the
+    /// atmosphere and wind RocketPy took from the day's weather, sampled against height above sea
+    /// level) as hpr's table atmosphere and wind, or ISA with the variant's constant wind.
+    fn environment(&self, env: &Value) -> Result<(EnvironmentSpec, Weather), ValidateError> {
+        let gravity_text = self.str_at(env, "/gravity_model")?.to_lowercase();
+        // Somigliana is hpr's WGS84 normal gravity. A declared constant (NDRT 2020's 9.81 m/s²) keeps
+        // RocketPy's Coriolis terms (`Flight.u_dot_generalized`, `- 2 (w_earth × v)`), so it is
+        // flown on the turning WGS84 Earth with gravity of that magnitude along the normal.
+        let gravity = if gravity_text.contains("somigliana") {
+            GravitySpec::Normal
+        } else if gravity_text.contains("constant") {
+            GravitySpec::Constant(self.num_at(env, "/gravity_at_ground_m_s2")?)
+        } else {
+            return Err(self.field_err("environments.gravity_model", format!("unknown gravity {gravity_text:?}")));
+        };
+        let (atmosphere, wind, weather) = match env.get("profile").filter(|p| p.is_object()) {
+            Some(p) => {
+                let col = |k: &str| -> Result<Vec<f64>, ValidateError> {
+                    let field = format!("environments.profile.{k}");
+                    p[k].as_array()
+                        .ok_or_else(|| self.field_err(&field, "missing or not a list"))?
+                        .iter()
+                        .map(|x| x.as_f64().ok_or_else(|| self.field_err(&field, "not a number")))
+                        .collect()
+                };
+                let (mut h, mut pr, mut t) = (col("height_asl_m")?, col("pressure_pa")?, col("temperature_k")?);
+                let (east, north) = (col("wind_u_east_m_s")?, col("wind_v_north_m_s")?);
+                if h.len() < 2 || [pr.len(), t.len(), east.len(), north.len()].iter().any(|&n| n != h.len()) {
+                    return Err(self.field_err("environments.profile", "needs two or more rows of equal length"));
+                }
+                // The profile starts at the ground, where the flight ends: a centre of mass a hair
+                // below it (the last step's end, before the ground event is located) must still
+                // find air, so the first layer is carried 100 m down on its own gradients (linear
+                // temperature, log-linear pressure, as the table interpolates).
+                let f = 100.0 / (h[1] - h[0]);
+                h.insert(0, h[0] - 100.0);
+                pr.insert(0, (pr[0].ln() - f * (pr[1].ln() - pr[0].ln())).exp());
+                t.insert(0, t[0] - f * (t[1] - t[0]));
+                let wind_h = h[1..].to_vec();
+                (
+                    AtmosphereSpec::Table { height_m: h, pressure_pa: pr, temperature_k: t },
+                    WindSpec::Table { height_m: wind_h, east_m_s: east, north_m_s: north },
+                    Weather::Real,
+                )
+            }
+            None => (
+                AtmosphereSpec::Isa,
+                WindSpec::Constant {
+                    east_m_s: self.num_at(env, "/wind_u_east_m_s")?,
+                    north_m_s: self.num_at(env, "/wind_v_north_m_s")?,
+                },
+                Weather::Isa,
+            ),
+        };
+        Ok((
+            EnvironmentSpec {
+                latitude_deg: self.num_at(env, "/latitude_deg")?,
+                longitude_deg: self.num_at(env, "/longitude_deg")?,
+                elevation_m: Some(self.num_at(env, "/elevation_m")?),
+                ellipsoidal_height_m: None,
+                // RocketPy has no geoid: its heights above sea level are the ellipsoidal heights its
+                // gravity formula takes (as engine/tests/val_rocketpy_environment.rs).
+                geoid_undulation_m: 0.0,
+                gravity,
+                earth_rotation: true,
+                atmosphere,
+                wind,
+            },
+            weather,
+        ))
+    }
+
+    /// The air brakes the rocket carries (`rocket.air_brakes`): RocketPy's `AirBrakes` with its
+    /// C_D table of (deployment level, Mach, C_D) rows, its reference area, `override_rocket_drag`
+    /// (replace) or not (add), and its open-loop schedule sampled at the controller's rate.
+    fn air_brakes(&self, rocket: &Value) -> Result<Vec<AirBrakesSpec>, ValidateError> {
+        let list: Vec<&Value> = match &rocket["air_brakes"] {
+            Value::Null => return Ok(Vec::new()),
+            Value::Array(v) => v.iter().collect(),
+            one => vec![one],
+        };
+        let mut out = Vec::new();
+        for (k, b) in list.into_iter().enumerate() {
+            let path = if rocket["air_brakes"].is_array() {
+                format!("/rocket/air_brakes/{k}")
+            } else {
+                "/rocket/air_brakes".to_string()
+            };
+            let lit = &b["literal"];
+            let rows = lit["drag_coefficient_curve"].as_array().ok_or_else(|| {
+                self.field_err(&format!("{path}/literal/drag_coefficient_curve"), "missing or not a list")
+            })?;
+            let mut triples = Vec::new();
+            for r in rows {
+                match (
+                    r.get(0).and_then(Value::as_f64),
+                    r.get(1).and_then(Value::as_f64),
+                    r.get(2).and_then(Value::as_f64),
+                ) {
+                    (Some(l), Some(m), Some(c)) => triples.push((l, m, c)),
+                    _ => {
+                        return Err(self.field_err(
+                            &format!("{path}/literal/drag_coefficient_curve"),
+                            "a row is not (deployment level, Mach, C_D)",
+                        ))
+                    }
+                }
+            }
+            let mut levels: Vec<f64> = triples.iter().map(|t| t.0).collect();
+            let mut machs: Vec<f64> = triples.iter().map(|t| t.1).collect();
+            levels.sort_by(f64::total_cmp);
+            levels.dedup();
+            machs.sort_by(f64::total_cmp);
+            machs.dedup();
+            let mut grid = vec![vec![f64::NAN; machs.len()]; levels.len()];
+            for &(l, m, c) in &triples {
+                let i = levels.partition_point(|&x| x < l);
+                let j = machs.partition_point(|&x| x < m);
+                grid[i][j] = c;
+            }
+            // hpr's table is a grid; RocketPy interpolates scattered rows (Shepard's inverse
+            // distance by default), which a grid with holes would not reproduce.
+            if grid.iter().flatten().any(|c| c.is_nan()) {
+                return Err(self.field_err(
+                    &format!("{path}/literal/drag_coefficient_curve"),
+                    "the rows do not fill a grid of deployment levels by Mach numbers",
+                ));
+            }
+            let schedule = b["schedule_unclamped_sampled_0p1s"]
+                .as_array()
+                .ok_or_else(|| {
+                    self.field_err(&format!("{path}/schedule_unclamped_sampled_0p1s"), "missing or not a list")
+                })?
+                .iter()
+                .map(|p| match (p.get(0).and_then(Value::as_f64), p.get(1).and_then(Value::as_f64)) {
+                    (Some(t), Some(l)) => Ok([t, l]),
+                    _ => {
+                        Err(self
+                            .field_err(&format!("{path}/schedule_unclamped_sampled_0p1s"), "a point is not (t, level)"))
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let rate = b["controller_sampling_rate_hz"].as_f64().or_else(|| lit["sampling_rate"].as_f64()).ok_or_else(
+                || self.field_err(&format!("{path}/controller_sampling_rate_hz"), "missing or not a number"),
+            )?;
+            let clamp = match (&b["clamp"], &lit["clamp"]) {
+                (Value::Array(r), _) if r.len() == 2 && r[0].as_f64() == Some(0.0) && r[1].as_f64() == Some(1.0) => {
+                    true
+                }
+                (Value::Bool(c), _) | (Value::Null, Value::Bool(c)) => *c,
+                (Value::Null, Value::Null) => true,
+                (other, _) => {
+                    return Err(self.field_err(
+                        &format!("{path}/clamp"),
+                        format!("{other} has no hpr form (clamp to [0, 1] or not)"),
+                    ))
+                }
+            };
+            let replace =
+                b["override_rocket_drag"].as_bool().or_else(|| lit["override_rocket_drag"].as_bool()).unwrap_or(false);
+            out.push(AirBrakesSpec {
+                name: lit["name"].as_str().unwrap_or("air brakes").to_string(),
+                levels,
+                mach: machs,
+                cd: grid,
+                reference_area_m2: b["reference_area_m2"].as_f64().or_else(|| lit["reference_area"].as_f64()),
+                mode: if replace { BrakeModeSpec::Replace } else { BrakeModeSpec::Add },
+                schedule,
+                controller_rate_hz: rate,
+                clamp,
+            });
+        }
+        Ok(out)
+    }
+
+    /// The motor: RocketPy's `SolidMotor` (BATES grains), `GenericMotor` (a lumped cylinder of
+    /// propellant filling its chamber, RocketPy 1.13.0 `GenericMotor`), or any other class (a
+    /// `HybridMotor`, a `LiquidMotor`) as a table of its propellant's mass, centre and inertia
+    /// from the case's `timeseries_motor_frame`; where its thrust came from; and RocketPy's curve
+    /// as used, from ignition, which that thrust is checked against.
+    ///
+    /// RocketPy's motor times are flight times: a burn that starts after the flight does
+    /// (`burn_start_time_s` > 0: Defiance's thrust file starts at 0.1 s, with zero thrust before,
+    /// `Function(..., extrapolation="zero")`) is hpr's ignition time, and every curve and table is
+    /// shifted to start there.
     fn motor(&self, m: &Value, nozzle_station_m: f64) -> Result<MotorParts, ValidateError> {
         let a = &m["rocketpy_attrs"];
         let kappa = match self.str_at(a, "/coordinate_system_orientation")? {
@@ -573,12 +866,15 @@ impl Case {
         };
         let p_nozzle = self.num_at(a, "/nozzle_position")?;
         let fwd = |p: f64| kappa * (p - p_nozzle);
+        let burn_start = self.num_at(m, "/burn_start_time_s")?;
         let used = &m["thrust_curve_as_used_by_rocketpy"];
+        // RocketPy's curve as used, from ignition.
         let rocketpy_points: Vec<(f64, f64)> = used["points_t_s_thrust_N"]
             .as_array()
             .ok_or_else(|| self.field_err("rocket.motor.thrust_curve_as_used_by_rocketpy", "missing"))?
             .iter()
-            .map(|p| (p[0].as_f64().unwrap_or(f64::NAN), p[1].as_f64().unwrap_or(f64::NAN)))
+            .map(|p| (p[0].as_f64().unwrap_or(f64::NAN) - burn_start, p[1].as_f64().unwrap_or(f64::NAN)))
+            .filter(|p| !(p.0 < 0.0))
             .collect();
         // hpr's thrust is linear between points; a curve RocketPy interpolated otherwise is not the
         // same curve, whatever its points.
@@ -591,8 +887,9 @@ impl Case {
                 ))
             }
         }
-        let (thrust, source) = self.thrust(m, &rocketpy_points)?;
+        let (thrust, source) = self.thrust(m, &rocketpy_points, burn_start)?;
         let class = self.str_at(m, "/class")?;
+        let mut table = None;
         let (grains, propellant_mass_kg, length_m, diameter_m, propellant_cg_m) = match class {
             "SolidMotor" => (
                 Some(GrainsSpec {
@@ -619,12 +916,16 @@ impl Case {
                 Some(2.0 * self.num_at(a, "/chamber_radius")?),
                 Some(fwd(self.num_at(a, "/chamber_position")?)),
             ),
-            other => return Err(self.field_err("rocket.motor.class", format!("motor class {other:?} has no hpr form"))),
+            _ => {
+                let burn_s = rocketpy_points.last().map_or(0.0, |p| p.0);
+                table = Some(self.propellant_table(m, a, &fwd, burn_start, burn_s)?);
+                (None, None, None, None, None)
+            }
         };
         Ok((
             MotorSpec {
                 nozzle_station_m,
-                ignition_s: self.num_at(m, "/burn_start_time_s")?,
+                ignition_s: burn_start,
                 thrust,
                 propellant_mass_kg,
                 dry_mass_kg: Some(self.num_at(a, "/dry_mass")?),
@@ -634,12 +935,103 @@ impl Case {
                 diameter_m,
                 propellant_cg_m,
                 grains,
+                propellant_table: table,
                 nozzle_exit_radius_m: self.num_at(a, "/nozzle_radius")?,
                 reference_pressure_pa: None,
             },
             source,
             rocketpy_points,
         ))
+    }
+
+    /// A motor whose propellant RocketPy tracks by its tanks and grains (a `HybridMotor`, a
+    /// `LiquidMotor`) as hpr's propellant table, from the case's `timeseries_motor_frame`:
+    /// RocketPy's propellant mass, its centre, and its mass flow at each sample, with the
+    /// propellant's own inertia taken from RocketPy's whole-motor inertia by the parallel-axis
+    /// theorem: I_p = I_11 − [I_dry + m_dry (z_dry − z)²] − m_p (z_p − z)² about the motor's centre
+    /// z, and I_p,axial = I_33 − I_dry,33 (Beer & Johnston; RocketPy's `Motor.I_11` is formed the
+    /// same way). Samples after burnout are dropped (hpr fixes the mass properties then).
+    fn propellant_table(
+        &self,
+        m: &Value,
+        a: &Value,
+        fwd: &dyn Fn(f64) -> f64,
+        burn_start: f64,
+        burn_s: f64,
+    ) -> Result<PropellantTableSpec, ValidateError> {
+        let ts = &m["timeseries_motor_frame"];
+        let col = |k: &str, required: bool| -> Result<Option<Vec<f64>>, ValidateError> {
+            let field = format!("rocket.motor.timeseries_motor_frame.{k}");
+            match ts.get(k) {
+                None | Some(Value::Null) if !required => Ok(None),
+                v => v
+                    .and_then(Value::as_array)
+                    .ok_or_else(|| self.field_err(&field, "missing or not a list"))?
+                    .iter()
+                    .map(|x| x.as_f64().ok_or_else(|| self.field_err(&field, "not a number")))
+                    .collect::<Result<Vec<_>, _>>()
+                    .map(Some),
+            }
+        };
+        let need = |k: &str| -> Result<Vec<f64>, ValidateError> { Ok(col(k, true)?.unwrap_or_default()) };
+        let t = need("t_s")?;
+        let mass = need("propellant_mass_kg")?;
+        let z_p = need("center_of_propellant_mass_m")?;
+        let z = need("center_of_mass_m")?;
+        let i11 = need("I_11_about_motor_cm_kgm2")?;
+        let i33 = need("I_33_kgm2")?;
+        let flow = col("mass_flow_rate_kg_s", false)?;
+        let n = t.len();
+        if [mass.len(), z_p.len(), z.len(), i11.len(), i33.len()].iter().any(|&k| k != n)
+            || flow.as_ref().is_some_and(|f| f.len() != n)
+        {
+            return Err(self.field_err("rocket.motor.timeseries_motor_frame", "columns of different lengths"));
+        }
+        let (m_dry, z_dry) = (self.num_at(a, "/dry_mass")?, self.num_at(a, "/center_of_dry_mass_position")?);
+        let (dry_11, dry_33) = (self.num_at(a, "/dry_I_11")?, self.num_at(a, "/dry_I_33")?);
+        let mut spec = PropellantTableSpec {
+            t_s: Vec::new(),
+            mass_kg: Vec::new(),
+            mass_flow_kg_s: flow.as_ref().map(|_| Vec::new()),
+            cg_m: Vec::new(),
+            inertia_kg_m2: Some(Vec::new()),
+        };
+        for k in 0..n {
+            let tk = t[k] - burn_start;
+            // Within a microsecond of burnout is burnout (the samples' own rounding).
+            if tk > burn_s + 1e-6 {
+                break;
+            }
+            let tk = tk.clamp(0.0, burn_s);
+            let dz_dry = z_dry - z[k];
+            let dz_p = z_p[k] - z[k];
+            let it = i11[k] - (dry_11 + m_dry * dz_dry * dz_dry) - mass[k] * dz_p * dz_p;
+            let ia = i33[k] - dry_33;
+            // Rounding in RocketPy's sums leaves a few parts in 1e12 of the whole below zero
+            // when the propellant is nearly gone; more than that is an inconsistent case.
+            let floor = |x: f64, whole: f64, what: &str| -> Result<f64, ValidateError> {
+                if x >= 0.0 {
+                    Ok(x)
+                } else if x > -1e-9 * whole.abs().max(1.0) {
+                    Ok(0.0)
+                } else {
+                    Err(self.field_err(
+                        &format!("rocket.motor.timeseries_motor_frame.{what}[{k}]"),
+                        format!("leaves the propellant a negative inertia ({x} kg·m²)"),
+                    ))
+                }
+            };
+            spec.t_s.push(tk);
+            spec.mass_kg.push(mass[k]);
+            spec.cg_m.push(fwd(z_p[k]));
+            if let (Some(out), Some(f)) = (spec.mass_flow_kg_s.as_mut(), flow.as_ref()) {
+                out.push(f[k]);
+            }
+            if let Some(v) = spec.inertia_kg_m2.as_mut() {
+                v.push([floor(it, i11[k], "I_11_about_motor_cm_kgm2")?, floor(ia, i33[k], "I_33_kgm2")?]);
+            }
+        }
+        Ok(spec)
     }
 
     /// A keyword of the motor's constructor, or of the example's literal motor inputs.
@@ -652,11 +1044,18 @@ impl Case {
 
     /// The thrust the motor declares: the text of its `.eng` or `.csv` file, cut at its declared
     /// burn time as RocketPy cuts it (crate::sources); RocketPy's curve as used where the source
-    /// is not such a file or RocketPy reshapes it.
-    fn thrust(&self, m: &Value, rocketpy_points: &[(f64, f64)]) -> Result<(ThrustSpec, InputSource), ValidateError> {
+    /// is not such a file or RocketPy reshapes it. A CSV's rows are taken as RocketPy's
+    /// `Function` takes them (sorted, repeats dropped, `sources::sorted_rows`), and shifted to
+    /// start at ignition when the burn starts after the flight (`burn_start_s` > 0).
+    fn thrust(
+        &self,
+        m: &Value,
+        rocketpy_points: &[(f64, f64)],
+        burn_start_s: f64,
+    ) -> Result<(ThrustSpec, InputSource), ValidateError> {
         let declared = self.motor_kwarg(m, "thrust_source").unwrap_or(&Value::Null);
         let fallback = |why: String| {
-            let points = rocketpy_points.iter().map(|&(t, f)| [t, f]).collect();
+            let points = sources::sorted_rows(rocketpy_points.to_vec()).0.iter().map(|&(t, f)| [t, f]).collect();
             (
                 ThrustSpec::Points(points),
                 InputSource {
@@ -674,34 +1073,61 @@ impl Case {
         if let Some(r) = self.motor_kwarg(m, "reshape_thrust_curve").filter(|r| **r != Value::Bool(false)) {
             return Ok(fallback(format!("reshape_thrust_curve is {}", sources::describe(r))));
         }
+        if burn_start_s != 0.0 && kind == ThrustFile::Eng {
+            // A RASP curve starts at its ignition; RocketPy's burn starting later has been clipped
+            // to it, which the text cannot say.
+            return Ok(fallback(format!("the burn starts at {burn_start_s} s on a RASP curve")));
+        }
         let (path, bytes) = sources::read_named(&self.name, &self.data_root, rel)?;
         let file_err = |reason: String| ValidateError::Read { path: path.display().to_string(), reason };
-        let text = sources::latin1(&bytes);
+        let mut text = sources::latin1(&bytes);
+        let mut read_note = "read".to_string();
+        if kind == ThrustFile::Csv {
+            let raw = hpr_service::wire::parse_csv_curve(&text).map_err(file_err)?;
+            let (rows, note) = sources::sorted_rows(raw);
+            if note != "read" || burn_start_s != 0.0 {
+                read_note = note;
+                let mut out = String::new();
+                for (t, f) in rows {
+                    let t = t - burn_start_s;
+                    if t >= 0.0 {
+                        out += &format!("{t},{f}\n");
+                    }
+                }
+                if burn_start_s != 0.0 {
+                    read_note += &format!(
+                        "; shifted by −{burn_start_s} s to start at ignition, RocketPy's burn_start_time (thrust zero before it)"
+                    );
+                }
+                text = out;
+            }
+        }
         let full = kind.curve(&text).map_err(file_err)?;
         let end = full.burn_time_s();
         let (text, note) = match self.motor_kwarg(m, "burn_time").map(|v| (v, sources::declared_burn_time(v))) {
-            None => (text, "read; no burn_time declared".to_string()),
+            None => (text, format!("{read_note}; no burn_time declared")),
             Some((v, None)) => {
                 return Err(self.field_err(
                     "rocket.motor.constructor_kwargs.burn_time",
                     format!("{} is not a time or a pair of times", sources::describe(v)),
                 ))
             }
-            Some((_, Some((start, _)))) if start != 0.0 => {
+            Some((_, Some((start, _)))) if start != burn_start_s => {
                 return Err(self.field_err(
                     "rocket.motor.constructor_kwargs.burn_time",
-                    format!("a burn starting at {start} s has no hpr form (hpr's curves start at ignition)"),
+                    format!("a burn starting at {start} s, not at the motor's burn_start_time {burn_start_s} s, has no hpr form"),
                 ))
             }
-            Some((_, Some((_, t)))) if t < end => {
+            Some((_, Some((_, t_abs)))) if t_abs - burn_start_s < end => {
+                let t = t_abs - burn_start_s;
                 let f = full.thrust_n(t);
-                (sources::cut_at_burn_time(kind, &text, t, f), format!("read; cut at the declared burn_time {t} s (the file ends at {end} s), the end point {f} N interpolated"))
+                (sources::cut_at_burn_time(kind, &text, t, f), format!("{read_note}; cut at the declared burn_time {t_abs} s (the file ends at {} s), the end point {f} N interpolated", end + burn_start_s))
             }
-            Some((_, Some((_, t)))) if t > end => (
+            Some((_, Some((_, t)))) if t - burn_start_s > end => (
                 text,
-                format!("read; the declared burn_time {t} s is after the file's end {end} s, which RocketPy keeps"),
+                format!("{read_note}; the declared burn_time {t} s is after the file's end {} s, which RocketPy keeps", end + burn_start_s),
             ),
-            Some((_, Some((_, t)))) => (text, format!("read; the declared burn_time {t} s is the file's end")),
+            Some((_, Some((_, t)))) => (text, format!("{read_note}; the declared burn_time {t} s is the file's end")),
         };
         let spec = match kind {
             ThrustFile::Eng => ThrustSpec::Eng { text, designation: None },

@@ -240,9 +240,44 @@ pub fn is_drag_file(v: &Value) -> Option<&str> {
 }
 
 /// The (Mach, C_D) rows of a drag file, by hpr's two-column CSV parser (a non-numeric first line
-/// is a header).
-pub fn drag_rows(text: &str) -> Result<Vec<[f64; 2]>, String> {
-    Ok(parse_csv_curve(text)?.into_iter().map(|(m, cd)| [m, cd]).collect())
+/// is a header), in the file's order.
+pub fn drag_rows(text: &str) -> Result<Vec<(f64, f64)>, String> {
+    parse_csv_curve(text)
+}
+
+/// Rows as RocketPy's `Function` holds them: sorted by their first column (`Function.set_source`
+/// argsorts a 1-D table), with rows repeating the previous first value dropped (an exact repeat
+/// changes nothing; a repeated Mach number or time with another value keeps its first row, where
+/// RocketPy's linear interpolation would jump), so that hpr's tables, which need a strictly
+/// increasing column, can hold them; and the note saying what was done ("read" when nothing).
+pub fn sorted_rows(mut rows: Vec<(f64, f64)>) -> (Vec<(f64, f64)>, String) {
+    let unsorted = rows.windows(2).filter(|w| w[1].0 < w[0].0).count();
+    // A stable sort: rows of one value keep the file's order.
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut repeats, mut conflicting) = (0, 0);
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.len());
+    for r in rows {
+        match out.last() {
+            Some(&(x, y)) if x == r.0 => {
+                repeats += 1;
+                if y != r.1 {
+                    conflicting += 1;
+                }
+            }
+            _ => out.push(r),
+        }
+    }
+    let mut done = Vec::new();
+    if unsorted > 0 {
+        done.push(format!("sorted ({unsorted} rows out of order), as RocketPy sorts it"));
+    }
+    if repeats > 0 {
+        done.push(format!(
+            "{repeats} rows repeating the row before's first value dropped ({conflicting} of them with another value)"
+        ));
+    }
+    let note = if done.is_empty() { "read".to_string() } else { format!("read; {}", done.join("; ")) };
+    (out, note)
 }
 
 /// A short description of a declaration that is not a file, for the note of a fallback.
@@ -266,7 +301,10 @@ pub fn check_thrust(
     points: &[(f64, f64)],
     reported_impulse_ns: Option<f64>,
 ) -> Result<CrossCheck, String> {
-    let theirs = ThrustCurve::new(points.to_vec()).map_err(|e| format!("RocketPy's curve as used: {e}"))?;
+    // RocketPy's curve keeps a repeated point of its file (Defiance's 1.015 s); as a function it is
+    // the curve without the repeat.
+    let theirs =
+        ThrustCurve::new(sorted_rows(points.to_vec()).0).map_err(|e| format!("RocketPy's curve as used: {e}"))?;
     let mut knots: Vec<f64> = built.knots_s().iter().chain(theirs.knots_s()).copied().collect();
     knots.sort_by(f64::total_cmp);
     knots.dedup();

@@ -140,26 +140,29 @@ fn regress_flight_json_alone_reproduces_the_flight() {
     }
 }
 
-/// A curve RocketPy flew that the file does not give is an error of the tool naming the case and
-/// the file, not a metric: one knot of Calisto's curve as used moved by 1 N is caught.
+/// A file that does not give the curve RocketPy flew is not flown: the converter flies RocketPy's
+/// curve as used instead, and the note names the file's difference. One knot of Calisto's curve
+/// as used moved by 1 N is caught (the difference found is the 1 N put in, to the rounding of
+/// numbers of order 2000, 1e-12), and the flight flies RocketPy's moved curve.
 #[test]
-fn regress_file_that_differs_from_rocketpys_curve_is_refused() {
+fn regress_file_that_differs_from_rocketpys_curve_is_not_flown() {
     let mut c = case("calisto");
     let knot = c
         .inputs
         .pointer_mut("/rocket/motor/thrust_curve_as_used_by_rocketpy/points_t_s_thrust_N/5/1")
         .expect("a sixth knot");
-    *knot = serde_json::json!(knot.as_f64().expect("a thrust") + 1.0);
-    let e = c.convert(DragVariant::B, "calm").expect_err("a 1 N difference must be refused");
-    let msg = e.to_string();
-    assert!(matches!(e, hpr_validate::ValidateError::CrossCheck { .. }), "{msg}");
-    // The difference found is the 1 N put in, to the rounding of numbers of order 2000 (1e-12).
+    let moved = knot.as_f64().expect("a thrust") + 1.0;
+    *knot = serde_json::json!(moved);
+    let conv = c.convert(DragVariant::B, "calm").expect("converts on RocketPy's curve");
+    let t = conv.inputs.iter().find(|i| i.input == "thrust").expect("a thrust source");
+    assert!(t.file.is_none(), "{}", t.note);
     assert!(
-        msg.starts_with("calisto: ")
-            && msg.contains("Cesaroni_M1670.eng")
-            && msg.contains("differs from RocketPy's by 1e0"),
-        "{msg}"
+        t.note.contains("differs from RocketPy's by 1e0") && t.note.contains("RocketPy's curve as used flown"),
+        "{}",
+        t.note
     );
+    let ThrustSpec::Points(p) = &conv.flight.motors[0].thrust else { panic!("not RocketPy's points") };
+    assert_eq!(p[5][1], moved);
 }
 
 /// A file the case names that is not there is an error naming the path.

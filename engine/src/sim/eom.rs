@@ -44,6 +44,10 @@ pub(super) struct Ctx<'a> {
     /// end, so the step-end sample and event probes there reuse it. Boxed and written in
     /// place: moving a sample at every evaluation cost 6% of a flight.
     pub(super) last: Option<Box<LastEval>>,
+    /// Each air brake's deployment level over the current interval (constant there: its changes
+    /// are stop times), and whether any is deployed.
+    pub(super) brake_levels: Vec<f64>,
+    pub(super) brakes_deployed: bool,
 }
 
 /// The point and the sample of the last derivative evaluation (t is NaN when they no longer
@@ -228,7 +232,13 @@ impl<'a> Ctx<'a> {
             // broadside (ADR 0002).
             let powered = self.any_burning && !sim.settings.full_base_drag_under_power;
             let cd = if powered { aero.drag.power_on.at(mach) } else { aero.drag.power_off.at(mach) };
-            aero_b = Vec3::new(0.0, 0.0, -0.5 * rho * area * cd * speed * v_air_b.z());
+            aero_b = if self.brakes_deployed {
+                // Deployed air brakes replace or add to the rocket's drag area (crate::brakes).
+                let cd_a = crate::brakes::drag_area_m2(&sim.air_brakes, &self.brake_levels, mach, area * cd);
+                Vec3::new(0.0, 0.0, -0.5 * rho * cd_a * speed * v_air_b.z())
+            } else {
+                Vec3::new(0.0, 0.0, -0.5 * rho * area * cd * speed * v_air_b.z())
+            };
             let mut moment_b = Vec3::<Body>::zeros();
             // Normal force component by component, each in its own local flow
             // v_O − wind + ω × p_i, as C_Nα sin α along the crossflow (spec; Niskanen 2013
@@ -464,6 +474,8 @@ mod tests {
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),
             last: None,
+            brake_levels: vec![0.0; sim.air_brakes.len()],
+            brakes_deployed: false,
         }
     }
 

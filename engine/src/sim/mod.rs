@@ -65,6 +65,16 @@ pub enum Trigger {
     },
     /// When the named user event fires.
     UserEvent(String),
+    /// When every condition given holds, in free flight or under a canopy: the centre of mass's
+    /// vertical speed below a value and its height above the launch site above another
+    /// (RocketPy's trigger functions of the state, as the Camoes example's `vz < 5 and z > 300`).
+    /// It fires when the last of them comes to hold, on the way up as well as down.
+    Conditions {
+        /// The vertical speed must be below this, m/s (positive up).
+        vertical_speed_below_m_s: Option<f64>,
+        /// The height above the launch site must be above this, m.
+        height_above_m: Option<f64>,
+    },
     /// At a delay after the first event of this name (`EventKind::name`: "burnout",
     /// "apogee", "rail_exit", …).
     AfterEvent {
@@ -233,6 +243,8 @@ pub struct Simulation {
     pub settings: FlightSettings,
     /// A free-flight start instead of the pad.
     pub free_start: Option<FreeStart>,
+    /// Air brakes (`crate::brakes`), in the order their drag is combined.
+    pub air_brakes: Vec<crate::brakes::AirBrakes>,
 }
 
 /// The event location tolerance in time, s: with vertical speeds and accelerations of at most
@@ -250,6 +262,7 @@ impl Simulation {
             user_events: Vec::new(),
             settings: FlightSettings::default(),
             free_start: None,
+            air_brakes: Vec::new(),
         }
     }
 
@@ -314,6 +327,14 @@ impl Simulation {
                         &format!("parachutes[{i}].trigger"),
                         "must name another parachute, with a delay not negative",
                     )
+                }
+                Trigger::Conditions { vertical_speed_below_m_s: v, height_above_m: h } => {
+                    if v.is_none() && h.is_none() {
+                        return bad(&format!("parachutes[{i}].trigger"), "needs at least one condition");
+                    }
+                    if v.is_some_and(|v| !v.is_finite()) || h.is_some_and(|h| !h.is_finite()) {
+                        return bad(&format!("parachutes[{i}].trigger"), "conditions must be finite");
+                    }
                 }
                 Trigger::UserEvent(n) if !self.user_events.iter().any(|u| &u.name == n) => {
                     return bad(&format!("parachutes[{i}].trigger"), "names no user event")

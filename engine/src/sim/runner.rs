@@ -29,13 +29,14 @@ pub(super) enum Probe {
     Apogee,
     Ground,
     ChuteHeight(usize),
+    ChuteConditions(usize),
     User(usize),
 }
 
 impl Probe {
     /// Whether the probe is a function of the centre of mass's height and its rate alone.
     pub(super) fn is_light(&self) -> bool {
-        matches!(self, Probe::Apogee | Probe::Ground | Probe::ChuteHeight(_))
+        matches!(self, Probe::Apogee | Probe::Ground | Probe::ChuteHeight(_) | Probe::ChuteConditions(_))
     }
 }
 
@@ -63,8 +64,16 @@ impl<'a> Runner<'a> {
             for &k in mm.motor.curve.knots_s() {
                 stops.push(mm.ignition_s + k);
             }
+            // A tabulated propellant's rows are kinks of its mass properties.
+            for &k in mm.motor.propellant_knots_s() {
+                stops.push(mm.ignition_s + k);
+            }
             stops.push(mm.ignition_s);
             stops.push(mm.burnout_s());
+        }
+        // The ticks where an air brake's level changes.
+        for b in &sim.air_brakes {
+            stops.extend(b.change_times_s());
         }
         for p in &sim.parachutes {
             if let Trigger::Time(t) = p.trigger {
@@ -91,6 +100,8 @@ impl<'a> Runner<'a> {
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),
             last: None,
+            brake_levels: vec![0.0; sim.air_brakes.len()],
+            brakes_deployed: false,
         };
         Self {
             ctx,
@@ -125,6 +136,10 @@ impl<'a> Runner<'a> {
             self.ctx.burning[k] = mm.ignition_s <= ta && tb <= mm.burnout_s();
         }
         self.ctx.any_burning = self.ctx.burning.iter().any(|b| *b);
+        for (l, b) in self.ctx.brake_levels.iter_mut().zip(&self.ctx.sim.air_brakes) {
+            *l = b.level_at(ta);
+        }
+        self.ctx.brakes_deployed = self.ctx.brake_levels.iter().any(|&l| l > 0.0);
         self.ctx.fixed_mass =
             if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
         self.ctx.fixed_ic_inv = self.ctx.fixed_mass.and_then(|p| (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m.try_inverse());
@@ -188,7 +203,9 @@ impl<'a> Runner<'a> {
             }
             // Speed along the rail, falling through zero: negated so every probe fires rising.
             Probe::Stall => -Vec3::<Launch>::new(y[3], y[4], y[5]).dot(&self.ctx.axis),
-            Probe::Apogee | Probe::Ground | Probe::ChuteHeight(_) => self.light_probe(p, self.light(t, y)),
+            Probe::Apogee | Probe::Ground | Probe::ChuteHeight(_) | Probe::ChuteConditions(_) => {
+                self.light_probe(p, self.light(t, y))
+            }
             Probe::User(i) => {
                 let s = self.bare_sample(t, y)?;
                 (sim.user_events[*i].f)(&s)
@@ -206,6 +223,16 @@ impl<'a> Runner<'a> {
             Probe::ChuteHeight(i) => {
                 let Trigger::HeightOnDescent(above) = sim.parachutes[*i].trigger else { unreachable!() };
                 sim.env.earth.site().h_m + above - h
+            }
+            // Every condition holds when the smallest of their margins is at or above zero.
+            Probe::ChuteConditions(i) => {
+                let Trigger::Conditions { vertical_speed_below_m_s, height_above_m } = sim.parachutes[*i].trigger
+                else {
+                    unreachable!()
+                };
+                let speed = vertical_speed_below_m_s.map_or(f64::INFINITY, |v| v - rate);
+                let height = height_above_m.map_or(f64::INFINITY, |above| h - (sim.env.earth.site().h_m + above));
+                speed.min(height)
             }
             _ => unreachable!("not a height probe"),
         }
@@ -253,7 +280,12 @@ impl<'a> Runner<'a> {
     pub(super) fn cuts(&self, p: &Probe) -> bool {
         let chutes = &self.ctx.sim.parachutes;
         match p {
-            Probe::Liftoff | Probe::RailExit | Probe::Stall | Probe::Ground | Probe::ChuteHeight(_) => true,
+            Probe::Liftoff
+            | Probe::RailExit
+            | Probe::Stall
+            | Probe::Ground
+            | Probe::ChuteHeight(_)
+            | Probe::ChuteConditions(_) => true,
             Probe::Apogee => chutes.iter().any(|c| {
                 c.trigger == Trigger::Apogee
                     || matches!(&c.trigger, Trigger::AfterEvent { event, .. } if event == "apogee")
@@ -293,6 +325,9 @@ impl<'a> Runner<'a> {
                         && self.apogee_done
                     {
                         v.push(Probe::ChuteHeight(i));
+                    }
+                    if matches!(p.trigger, Trigger::Conditions { .. }) && self.chutes[i] == ChuteState::Armed {
+                        v.push(Probe::ChuteConditions(i));
                     }
                 }
                 for i in 0..sim.user_events.len() {
@@ -377,6 +412,36 @@ impl<'a> Runner<'a> {
         Ok(())
     }
 
+    /// Triggers every armed condition trigger that holds at (t, y) in free flight or under a
+    /// canopy, opens those due now and resets the interval; whether a canopy opened.
+    pub(super) fn trigger_holding_conditions(
+        &mut self,
+        rec: &mut dyn Recorder,
+        t: f64,
+        y: &mut State,
+    ) -> Result<bool, SimError> {
+        let sim = self.ctx.sim;
+        if !matches!(self.ctx.phase, Phase::Free | Phase::Descent) {
+            return Ok(false);
+        }
+        let mut any = false;
+        for i in 0..sim.parachutes.len() {
+            if self.chutes[i] == ChuteState::Armed && matches!(sim.parachutes[i].trigger, Trigger::Conditions { .. }) {
+                let p = Probe::ChuteConditions(i);
+                if self.light_probe(&p, self.light(t, y)) >= 0.0 {
+                    self.trigger(i, t, rec, y)?;
+                    any = true;
+                }
+            }
+        }
+        if !any {
+            return Ok(false);
+        }
+        let opened = self.open_due(rec, t, y)?;
+        self.set_interval(t);
+        Ok(opened)
+    }
+
     pub(super) fn trigger(&mut self, i: usize, t: f64, rec: &mut dyn Recorder, y: &State) -> Result<(), SimError> {
         if self.chutes[i] != ChuteState::Armed {
             return Ok(());
@@ -446,6 +511,11 @@ impl<'a> Runner<'a> {
                 }
                 if self.ctx.phase == Phase::Pad && t >= last_burnout {
                     break 'flight if self.lifted_off { Termination::StalledOnRail } else { Termination::NoLiftoff };
+                }
+                // A condition trigger that already holds when free flight begins fires there:
+                // the event search only sees conditions that come to hold inside a step.
+                if self.trigger_holding_conditions(rec, t, &mut y)? {
+                    stepper.restart();
                 }
                 // Under a canopy the attitude is frozen and, with no motor burning, so is the
                 // centre of mass in the body: its offset from the nose tip holds until the
@@ -546,7 +616,7 @@ impl<'a> Runner<'a> {
                             }
                         }
                     }
-                    Probe::ChuteHeight(i) => self.trigger(*i, *te, rec, &ye)?,
+                    Probe::ChuteHeight(i) | Probe::ChuteConditions(i) => self.trigger(*i, *te, rec, &ye)?,
                     Probe::User(i) => {
                         let name = &sim.user_events[*i].name;
                         self.emit(rec, EventKind::User { name: name.clone() }, *te, &ye)?;

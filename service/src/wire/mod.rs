@@ -8,6 +8,7 @@
 //! One file a part of the description: `rocket` (airframe and aerodynamics), `motor`,
 //! `recovery` (parachutes), `environment`, `launch` (the rail) and `settings`.
 
+mod brakes;
 mod environment;
 mod launch;
 mod motor;
@@ -15,9 +16,10 @@ mod recovery;
 mod rocket;
 mod settings;
 
+pub use brakes::{AirBrakesSpec, BrakeModeSpec};
 pub use environment::{AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
 pub use launch::LaunchSpec;
-pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, ThrustSpec};
+pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, PropellantTableSpec, ThrustSpec};
 pub use recovery::{ParachuteSpec, TriggerSpec};
 pub use rocket::tag_component_schemas;
 pub use rocket::{
@@ -57,6 +59,9 @@ pub struct Flight {
     /// Recovery.
     #[serde(default)]
     pub parachutes: Vec<ParachuteSpec>,
+    /// Air brakes, deployed on a schedule.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub air_brakes: Vec<AirBrakesSpec>,
     /// Site, gravity, air, wind.
     pub environment: EnvironmentSpec,
     /// The rail.
@@ -130,8 +135,10 @@ impl Flight {
         let rail = self.launch.build()?;
         let parachutes = recovery::build(&self.parachutes)?;
         let settings = self.settings.build(default_tolerance)?;
+        let air_brakes = brakes::build(&self.air_brakes, vehicle.aero.reference_area_m2)?;
         let mut sim = Simulation::new(vehicle, environment, rail);
         sim.parachutes = parachutes;
+        sim.air_brakes = air_brakes;
         sim.settings = settings;
         sim.validate().map_err(|e| match e {
             hpr_engine::sim::SimError::Input { field, reason } => err(field, reason),

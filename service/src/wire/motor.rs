@@ -1,8 +1,10 @@
 //! Motors on the wire: a thrust curve (inline points, a RASP `.eng` file's text, CSV text or
-//! hpr's parametric curve), the masses and the propellant's layout, checked into the engine's
-//! `MotorMount`.
+//! hpr's parametric curve), the masses and the propellant's layout (a lumped cylinder, BATES
+//! grains, or a table of mass, centre and inertia against time for hybrid and liquid motors),
+//! checked into the engine's `MotorMount`. Thrust below zero in a measured curve is clipped
+//! (`ThrustCurve::new`, decision 0015).
 
-use hpr_engine::motor::{self, Grains, Motor, Propellant, ThrustCurve};
+use hpr_engine::motor::{self, Grains, Motor, Propellant, PropellantTable, TableInertia, ThrustCurve};
 use hpr_engine::vehicle::MotorMount;
 use serde::{Deserialize, Serialize};
 
@@ -41,9 +43,15 @@ pub struct MotorSpec {
     /// Propellant centre, m forward of the nozzle exit (lumped propellant; default mid-length).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub propellant_cg_m: Option<f64>,
-    /// RocketPy `SolidMotor` grains; without them the propellant is a lumped cylinder.
+    /// RocketPy `SolidMotor` grains; without them (and without a table) the propellant is a
+    /// lumped cylinder.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grains: Option<GrainsSpec>,
+    /// The propellant's mass, centre and inertia against time (a hybrid or liquid motor, whose
+    /// propellant does not burn away in proportion to the impulse); instead of
+    /// `propellant_mass_kg`, `propellant_cg_m` and `grains`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propellant_table: Option<PropellantTableSpec>,
     /// Nozzle exit radius, m.
     #[serde(default)]
     pub nozzle_exit_radius_m: f64,
@@ -70,6 +78,28 @@ pub struct GrainsSpec {
     pub separation_m: f64,
     /// Centre of the grain stack, m forward of the nozzle exit.
     pub cg_m: f64,
+}
+
+/// A propellant tabulated against time from ignition: mass (cubic Hermite on the mass flow
+/// where it is given, linear otherwise), centre and inertia (linear), the first row held before
+/// its time and the last after. Every time is a stop of the flight.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PropellantTableSpec {
+    /// Times from ignition, s, increasing; the last at or before burnout.
+    pub t_s: Vec<f64>,
+    /// Propellant mass at each time, kg, never increasing.
+    pub mass_kg: Vec<f64>,
+    /// Its mass flow at each time, kg/s (≤ 0): the mass is then the cubic Hermite through the
+    /// masses with these slopes, which must keep it falling between samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_flow_kg_s: Option<Vec<f64>>,
+    /// Centre of the propellant's mass at each time, m forward of the nozzle exit.
+    pub cg_m: Vec<f64>,
+    /// Its [transverse, axial] inertia about its own centre at each time, kg·m² (default: a
+    /// solid cylinder of the motor's `length_m` and `diameter_m`, which must then be given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_kg_m2: Option<Vec<[f64; 2]>>,
 }
 
 /// A thrust curve.
@@ -113,6 +143,17 @@ fn motor_err(prefix: &str, e: motor::MotorError) -> FieldError {
         }
         #[allow(unreachable_patterns)]
         other => err(prefix, other.to_string()),
+    }
+}
+
+/// A table's error on the wire's names: `propellant.table.x[i]` is `propellant_table.x[i]`, and
+/// the engine's `mass_flow_kg_s` is the wire's too.
+fn table_err(prefix: &str, e: motor::MotorError) -> FieldError {
+    match e {
+        motor::MotorError::Invalid { field, reason } => {
+            err(format!("{prefix}.{}", field.replacen("propellant.table.", "propellant_table.", 1)), reason)
+        }
+        other => motor_err(prefix, other),
     }
 }
 
@@ -185,7 +226,19 @@ impl MotorSpec {
             motor::MotorError::Invalid { field, reason } => err(format!("{path}.thrust.{field}"), reason),
             other => motor_err(path, other),
         })?;
+        if self.propellant_table.is_some() {
+            for (given, field) in [
+                (self.propellant_mass_kg.is_some(), "propellant_mass_kg"),
+                (self.propellant_cg_m.is_some(), "propellant_cg_m"),
+                (self.grains.is_some(), "grains"),
+            ] {
+                if given {
+                    return Err(err(p(field), "not with propellant_table, which gives the propellant"));
+                }
+            }
+        }
         let prop_mass = match (self.propellant_mass_kg, eng_dims, &self.grains) {
+            (None, None, None) if self.propellant_table.is_some() => f64::NAN, // from the table below
             (Some(m), _, _) => positive(&p("propellant_mass_kg"), m)?,
             (None, Some((_, _, m, _)), _) => m,
             (None, None, Some(_)) => f64::NAN, // from the grains below
@@ -223,8 +276,32 @@ impl MotorSpec {
             }
             None => return Err(need_size("dry_inertia_kg_m2")),
         };
-        let propellant = match &self.grains {
-            Some(g) => Propellant::Grains(Grains {
+        let propellant = match (&self.grains, &self.propellant_table) {
+            (_, Some(tab)) => {
+                let inertia = match &tab.inertia_kg_m2 {
+                    Some(v) => TableInertia::Given(v.iter().map(|r| (r[0], r[1])).collect()),
+                    None if length.is_finite() && diameter.is_finite() => {
+                        TableInertia::Cylinder { length_m: length, radius_m: 0.5 * diameter }
+                    }
+                    None => {
+                        return Err(err(
+                            p("propellant_table.inertia_kg_m2"),
+                            "required without the motor's length_m and diameter_m",
+                        ))
+                    }
+                };
+                Propellant::Table(
+                    PropellantTable::new(
+                        tab.t_s.clone(),
+                        tab.mass_kg.clone(),
+                        tab.mass_flow_kg_s.clone(),
+                        tab.cg_m.clone(),
+                        inertia,
+                    )
+                    .map_err(|e| table_err(path, e))?,
+                )
+            }
+            (Some(g), None) => Propellant::Grains(Grains {
                 count: g.count,
                 density_kg_m3: g.density_kg_m3,
                 outer_radius_m: g.outer_radius_m,
@@ -233,7 +310,7 @@ impl MotorSpec {
                 separation_m: g.separation_m,
                 cg_m: g.cg_m,
             }),
-            None => {
+            (None, None) => {
                 if !(length.is_finite() && diameter.is_finite()) {
                     return Err(need_size("length_m"));
                 }

@@ -4,7 +4,7 @@
 use hpr_engine::sim::{Parachute, Trigger};
 use serde::{Deserialize, Serialize};
 
-use super::{err, non_negative, positive, FieldError};
+use super::{err, finite, non_negative, positive, FieldError};
 
 /// A parachute.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
@@ -39,6 +39,18 @@ pub enum TriggerSpec {
         /// Delay, s.
         delay_s: f64,
     },
+    /// When every condition given holds, in free flight or under another canopy: the vertical
+    /// speed below a value and the height above the pad above another (either may be left out,
+    /// not both). It fires when the last of them comes to hold, on the way up as well as down
+    /// (a flight computer's "slow and high enough" rule).
+    Conditions {
+        /// Fires only while the vertical speed is below this, m/s (positive up).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        vertical_speed_below_m_s: Option<f64>,
+        /// Fires only while the height above the pad is above this, m.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        height_above_m: Option<f64>,
+    },
     /// After another parachute (by index) opens.
     AfterParachute {
         /// Index in `parachutes`.
@@ -61,6 +73,22 @@ pub(super) fn build(chutes: &[ParachuteSpec]) -> Result<Vec<Parachute>, FieldErr
                 event: event.clone(),
                 delay_s: non_negative(&format!("{p}.trigger.after_event.delay_s"), *delay_s)?,
             },
+            TriggerSpec::Conditions { vertical_speed_below_m_s, height_above_m } => {
+                if vertical_speed_below_m_s.is_none() && height_above_m.is_none() {
+                    return Err(err(
+                        format!("{p}.trigger.conditions"),
+                        "needs vertical_speed_below_m_s, height_above_m or both",
+                    ));
+                }
+                Trigger::Conditions {
+                    vertical_speed_below_m_s: vertical_speed_below_m_s
+                        .map(|v| finite(&format!("{p}.trigger.conditions.vertical_speed_below_m_s"), v))
+                        .transpose()?,
+                    height_above_m: height_above_m
+                        .map(|h| finite(&format!("{p}.trigger.conditions.height_above_m"), h))
+                        .transpose()?,
+                }
+            }
             TriggerSpec::AfterParachute { index, delay_s } => {
                 if *index >= chutes.len() || *index == i {
                     return Err(err(format!("{p}.trigger.after_parachute.index"), "must name another parachute"));
