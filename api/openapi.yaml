@@ -59,11 +59,23 @@ paths:
         required: true
       responses:
         '200':
-          description: 'NDJSON: `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line). The same bytes as `hpr fly --rows-every R` for the same flight.'
+          description: 'The flight in `output.format`. `ndjson` (the default): `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line), the same bytes as `hpr fly --rows-every R`. `csv`: a header, then a line per row and event (`event` empty for a row). `geojson`: a FeatureCollection (pad, track, events, apogee, landing, summary). `kml`: the same for Google Earth. `svg`: height, speed and acceleration against time. Each streams what it can; see docs/service.md.'
           content:
             application/x-ndjson:
               schema:
                 $ref: '#/components/schemas/FlightStreamLine'
+            text/csv:
+              schema:
+                type: string
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/FeatureCollection'
+            application/vnd.google-earth.kml+xml:
+              schema:
+                type: string
+            image/svg+xml:
+              schema:
+                type: string
         '400':
           description: Malformed JSON
           content:
@@ -143,11 +155,23 @@ paths:
         required: true
       responses:
         '200':
-          description: 'NDJSON: one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). The same bytes for any number of worker threads.'
+          description: 'The sweep in `output.format`, the same bytes for any number of worker threads. `ndjson` (the default): one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). `csv`: a header, then one line per run. `geojson`: a FeatureCollection (pad, each run''s landing and apogee, the ellipses) with the aggregate. `kml`: the same for Google Earth. `svg`: the landing scatter with its ellipses.'
           content:
             application/x-ndjson:
               schema:
                 $ref: '#/components/schemas/SweepStreamLine'
+            text/csv:
+              schema:
+                type: string
+            application/geo+json:
+              schema:
+                $ref: '#/components/schemas/FeatureCollection'
+            application/vnd.google-earth.kml+xml:
+              schema:
+                type: string
+            image/svg+xml:
+              schema:
+                type: string
         '400':
           description: Malformed JSON
           content:
@@ -466,6 +490,7 @@ components:
       - major_axis_bearing_deg
       - east_north_m
       - lat_lon_deg
+      - lon_lat_deg
       properties:
         east_north_m:
           type: array
@@ -483,6 +508,14 @@ components:
               type: number
               format: double
           description: The same polygon as [latitude, longitude], degrees (heights ignored).
+        lon_lat_deg:
+          type: array
+          items:
+            type: array
+            items:
+              type: number
+              format: double
+          description: The same polygon as [longitude, latitude], degrees, the order of GeoJSON and KML.
         major_axis_bearing_deg:
           type: number
           format: double
@@ -763,6 +796,53 @@ components:
           format: int64
           description: All failed runs.
           minimum: 0
+    Feature:
+      type: object
+      description: |-
+        A GeoJSON feature (RFC 7946 §3.2); `properties.kind` says what it is (`pad`, `track`,
+        `event`, `apogee`, `landing`, `summary`, `ellipse`, ...).
+      required:
+      - type
+      - properties
+      properties:
+        geometry:
+          type:
+          - object
+          - 'null'
+          description: |-
+            A Point, LineString or Polygon on WGS84, [longitude, latitude, height above the
+            ellipsoid]; null for the summary.
+        properties:
+          type: object
+          description: What it is and its numbers.
+        type:
+          type: string
+          description: Always `Feature`.
+    FeatureCollection:
+      type: object
+      description: The `geojson` output (RFC 7946 §3.3).
+      required:
+      - type
+      - features
+      properties:
+        aggregate:
+          oneOf:
+          - $ref: '#/components/schemas/AggregateLine'
+            description: A sweep's aggregate (a foreign member, RFC 7946 §6.1).
+          - type: 'null'
+        error:
+          type:
+          - string
+          - 'null'
+          description: Why a stream that failed after it started ended.
+        features:
+          type: array
+          items:
+            $ref: '#/components/schemas/Feature'
+          description: The features.
+        type:
+          type: string
+          description: Always `FeatureCollection`.
     FinSetSpec:
       type: object
       description: A set of trapezoidal fins.
@@ -928,6 +1008,9 @@ components:
           type: number
           format: double
           description: Seconds between rows; 0 for none. Default 0.1, as `hpr fly`.
+        units:
+          $ref: '#/components/schemas/Units'
+          description: Units of the `svg` plots (`si` or `imperial`); numbers on the wire stay SI.
       additionalProperties: false
     FlightRequest:
       type: object
@@ -1008,6 +1091,10 @@ components:
       description: How a flight or a sweep is written.
       enum:
       - ndjson
+      - csv
+      - geojson
+      - kml
+      - svg
     FreeFormFinSetSpec:
       type: object
       description: |-
@@ -1907,7 +1994,14 @@ components:
       - mass_kg
       - cg_station_m
       - aero_force_body_n
+      - accel_m_s2
       properties:
+        accel_m_s2:
+          type: number
+          format: double
+          description: |-
+            Acceleration of the centre of dry mass, m/s² (kinematic: gravity's pull included, as
+            the summary's `max_accel_m_s2`).
         aero_force_body_n:
           type: array
           items:
@@ -2130,6 +2224,7 @@ components:
       - max_accel_powered_m_s2
       - steps
       - evaluations
+      - descent_rate_m_s
       properties:
         apogee_agl_m:
           type:
@@ -2143,6 +2238,18 @@ components:
           - 'null'
           format: double
           description: East of the pad at apogee, m.
+        apogee_latitude_deg:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Latitude of the centre of mass at apogee (WGS84), degrees.
+        apogee_longitude_deg:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Longitude at apogee, degrees east.
         apogee_north_m:
           type:
           - number
@@ -2161,6 +2268,17 @@ components:
           - 'null'
           format: double
           description: Last burnout, s.
+        descent_rate_m_s:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: |-
+            Per parachute, in the flight's order: the rate the height falls at the end of the
+            stage it was the last to open (at the next opening or at ground contact), m/s; null
+            if it never opened, or opened together with the next.
         evaluations:
           type: integer
           format: int64
@@ -2178,12 +2296,32 @@ components:
           - 'null'
           format: double
           description: Time of ground contact, s.
+        impact_vertical_speed_m_s:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            The vertical part of the impact: the rate at which the centre of mass's height falls
+            at ground contact, m/s (positive down).
         landing_east_m:
           type:
           - number
           - 'null'
           format: double
           description: East of the pad at landing, m.
+        landing_latitude_deg:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Latitude of the centre of mass at ground contact (WGS84), degrees.
+        landing_longitude_deg:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Longitude at ground contact, degrees east.
         landing_north_m:
           type:
           - number
@@ -2244,6 +2382,9 @@ components:
           format: int64
           description: A progress line after every this many runs (and after the last). Default 100.
           minimum: 0
+        units:
+          $ref: '#/components/schemas/Units'
+          description: Units of the `svg` picture (`si` or `imperial`); numbers on the wire stay SI.
       additionalProperties: false
     SweepRequest:
       type: object
@@ -2660,6 +2801,14 @@ components:
           format: double
           description: Lower bound.
       additionalProperties: false
+    Units:
+      type: string
+      description: |-
+        The units numbers are shown in to people: SI on the wire always; the CLI's summary and the
+        SVG plots may show feet (US waivers are in feet).
+      enum:
+      - si
+      - imperial
     WindSpec:
       oneOf:
       - type: object

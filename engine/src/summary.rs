@@ -56,6 +56,17 @@ pub struct Summary {
     pub steps: u64,
     /// Derivative evaluations.
     pub evaluations: u64,
+    /// Geodetic latitude and longitude of the centre of mass at apogee, degrees.
+    pub apogee_lat_lon_deg: Option<(f64, f64)>,
+    /// Geodetic latitude and longitude of the centre of mass at ground contact, degrees.
+    pub landing_lat_lon_deg: Option<(f64, f64)>,
+    /// The rate at which the centre of mass's height falls at ground contact, m/s (positive
+    /// down): the vertical part of the impact.
+    pub impact_vertical_speed_m_s: Option<f64>,
+    /// For each parachute (in the flight's order), the rate at which the centre of mass's
+    /// height falls at the end of the stage it was the last to open (when the next one opens,
+    /// or at ground contact), m/s; none if it never opened or another opened at the same time.
+    pub descent_rate_m_s: Vec<Option<f64>>,
 }
 
 impl Summary {
@@ -81,6 +92,10 @@ impl Summary {
             static_margin_cal: None,
             steps: 0,
             evaluations: 0,
+            apogee_lat_lon_deg: None,
+            landing_lat_lon_deg: None,
+            impact_vertical_speed_m_s: None,
+            descent_rate_m_s: Vec::new(),
         }
     }
 }
@@ -93,6 +108,8 @@ pub struct SummaryRecorder<'a> {
     powered: (f64, f64),
     /// The last step end's time, speed, rate of speed and phase, while no event has come since.
     prev: Option<(f64, f64, f64, Phase)>,
+    /// The parachute opened last, and the time it opened.
+    last_open: Option<(usize, f64)>,
     /// The summary so far.
     pub summary: Summary,
 }
@@ -134,7 +151,8 @@ impl<'a> SummaryRecorder<'a> {
             site_h_m: sim.env.earth.site().h_m,
             powered: (first_ignition, sim.vehicle.last_burnout_s()),
             prev: None,
-            summary: Summary::empty(),
+            last_open: None,
+            summary: Summary { descent_rate_m_s: vec![None; sim.parachutes.len()], ..Summary::empty() },
         }
     }
 
@@ -213,6 +231,7 @@ impl Recorder for SummaryRecorder<'_> {
                 m.apogee_time_s = Some(s.t_s);
                 m.apogee_east_m = Some(s.r_cm.x());
                 m.apogee_north_m = Some(s.r_cm.y());
+                m.apogee_lat_lon_deg = Some(s.lat_lon_deg);
             }
             EventKind::RailExit => {
                 m.rail_exit_time_s = Some(s.t_s);
@@ -224,6 +243,23 @@ impl Recorder for SummaryRecorder<'_> {
                 m.impact_speed_m_s = Some(s.velocity_of(&self.dry_cg).norm());
                 m.landing_east_m = Some(s.r_cm.x());
                 m.landing_north_m = Some(s.r_cm.y());
+                m.landing_lat_lon_deg = Some(s.lat_lon_deg);
+                m.impact_vertical_speed_m_s = Some(-s.h_cm_rate_m_s);
+                if let Some((k, _)) = self.last_open {
+                    m.descent_rate_m_s[k] = Some(-s.h_cm_rate_m_s);
+                }
+            }
+            EventKind::ParachuteOpen { index } => {
+                // The stage under the canopy that opened before ends now; two opening at one
+                // instant leave the earlier one no stage of its own.
+                if let Some((k, t_open)) = self.last_open {
+                    if t_open < s.t_s {
+                        m.descent_rate_m_s[k] = Some(-s.h_cm_rate_m_s);
+                    }
+                }
+                if index < m.descent_rate_m_s.len() {
+                    self.last_open = Some((index, s.t_s));
+                }
             }
             _ => {}
         }

@@ -14,11 +14,12 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hpr_engine::recorder::Discard;
-use hpr_service::output::{FieldMask, FlightContext, FlightWriter, Format};
+use hpr_engine::sim::Simulation;
+use hpr_service::output::{FlightContext, FlightWriter, Format};
 use hpr_service::{examples, stream};
 
-fn ndjson() -> Box<dyn FlightWriter> {
-    Format::Ndjson.flight_writer(FlightContext { mask: FieldMask::ALL })
+fn ndjson(sim: &Simulation) -> Box<dyn FlightWriter> {
+    Format::Ndjson.flight_writer(FlightContext::of(sim))
 }
 
 fn bench_fly(c: &mut Criterion) {
@@ -26,13 +27,13 @@ fn bench_fly(c: &mut Criterion) {
     // One flight first, so that a broken example fails here rather than inside the timing, and
     // to size the buffer of the NDJSON case.
     let mut first = Vec::new();
-    stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(), &mut first).expect("the example flies");
+    stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(&sim), &mut first).expect("the example flies");
 
     let mut g = c.benchmark_group("hpr98-l");
     g.bench_function("engine", |b| b.iter(|| sim.run(&mut Discard).unwrap()));
     g.bench_function("summary", |b| {
         b.iter(|| {
-            stream::fly(&sim, None, u64::MAX, &mut *ndjson(), |line| {
+            stream::fly(&sim, None, u64::MAX, &mut *ndjson(&sim), &|| false, |line| {
                 black_box(line);
                 Ok(())
             })
@@ -42,7 +43,7 @@ fn bench_fly(c: &mut Criterion) {
     g.bench_function("ndjson_rows_0.1s", |b| {
         b.iter(|| {
             let mut out = Vec::with_capacity(first.len());
-            stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(), &mut out).unwrap();
+            stream::fly_to(&sim, Some(0.1), u64::MAX, &mut *ndjson(&sim), &mut out).unwrap();
             out
         })
     });

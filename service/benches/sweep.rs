@@ -45,7 +45,7 @@ fn bench_plan(c: &mut Criterion, name: &str, tolerance: Option<f64>) {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         g.bench_function(format!("{threads}_threads"), |b| {
             b.iter(|| {
-                let mut writer = plan.format().sweep_writer();
+                let mut writer = plan.writer();
                 run_sweep(&plan, &pool, 64, &|| false, &NoHooks, &mut *writer, |chunk, _| {
                     std::hint::black_box(chunk);
                     Ok(())

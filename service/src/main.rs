@@ -5,7 +5,7 @@ use std::io::{BufWriter, Write};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use hpr_service::{examples, stream, wire::Flight};
+use hpr_service::{examples, output, stream, wire::Flight};
 
 #[derive(Parser)]
 #[command(name = "hpr", version, about = "Six-degree-of-freedom flight simulation of high-power rockets")]
@@ -18,8 +18,29 @@ struct Cli {
 enum Format {
     /// One JSON object a line: events, rows, and the summary last.
     Ndjson,
-    /// Only the summary, pretty-printed.
+    /// A CSV table of the rows and events.
+    Csv,
+    /// A GeoJSON FeatureCollection: pad, track, events, apogee, landing.
+    Geojson,
+    /// KML for Google Earth: the same, heights above sea level.
+    Kml,
+    /// An SVG picture of height, speed and acceleration against time.
+    Svg,
+    /// Only the summary, pretty-printed JSON.
     Summary,
+}
+
+impl Format {
+    fn output(self) -> Option<output::Format> {
+        match self {
+            Format::Ndjson => Some(output::Format::Ndjson),
+            Format::Csv => Some(output::Format::Csv),
+            Format::Geojson => Some(output::Format::Geojson),
+            Format::Kml => Some(output::Format::Kml),
+            Format::Svg => Some(output::Format::Svg),
+            Format::Summary => None,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -37,6 +58,9 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Ndjson)]
         format: Format,
+        /// Units of the summary and the SVG plots (the other formats stay SI).
+        #[arg(long, value_enum, default_value_t = output::Units::Si)]
+        units: output::Units,
         /// The most rows a flight may print.
         #[arg(long, default_value_t = 1_000_000)]
         max_rows: u64,
@@ -61,6 +85,12 @@ enum Command {
         /// No progress bar, even on a terminal.
         #[arg(long)]
         quiet: bool,
+        /// Output format (default: the file's `output.format`, else ndjson).
+        #[arg(long, value_enum)]
+        format: Option<output::Format>,
+        /// Units of the SVG picture (default: the file's `output.units`).
+        #[arg(long, value_enum)]
+        units: Option<output::Units>,
     },
     /// Serve the HTTP API (settings from flags or HPR_* environment variables).
     Serve {
@@ -69,7 +99,14 @@ enum Command {
     },
 }
 
-fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> Result<(), String> {
+fn sweep(
+    file: std::path::PathBuf,
+    threads: usize,
+    batch: u64,
+    quiet: bool,
+    format: Option<output::Format>,
+    units: Option<output::Units>,
+) -> Result<(), String> {
     use hpr_service::request::{parse_body, FlightLimits};
     use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
     use std::io::IsTerminal;
@@ -78,13 +115,14 @@ fn sweep(file: std::path::PathBuf, threads: usize, batch: u64, quiet: bool) -> R
     let plan = req
         .check(&SweepLimits { max_runs: u64::MAX, flight: FlightLimits::default() })
         .map_err(|e| format!("{}: {e}", file.display()))?;
+    let plan = plan.with_format(format.unwrap_or(req.output.format), units.unwrap_or(req.output.units));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
     let bar = !quiet && std::io::stderr().is_terminal();
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let total = plan.runs;
     let t0 = std::time::Instant::now();
-    let mut writer = plan.format().sweep_writer();
+    let mut writer = plan.writer();
     let result = run_sweep(&plan, &pool, batch, &|| false, &NoHooks, &mut *writer, |chunk, done| {
         out.write_all(&chunk).map_err(|e| format!("output: {e}"))?;
         if bar {
@@ -169,9 +207,11 @@ fn run(cli: Cli) -> Result<(), String> {
             print!("{text}");
             Ok(())
         }
-        Command::Sweep { file, threads, batch, quiet } => sweep(file, threads, batch, quiet),
+        Command::Sweep { file, threads, batch, quiet, format, units } => {
+            sweep(file, threads, batch, quiet, format, units)
+        }
         Command::Serve { settings } => serve(settings),
-        Command::Fly { file, example, rows_every, format, max_rows } => {
+        Command::Fly { file, example, rows_every, format, units, max_rows } => {
             let flight = load(file, example)?;
             let sim = flight.build().map_err(|e| format!("invalid flight: {e}"))?;
             if !(rows_every >= 0.0 && rows_every.is_finite()) {
@@ -180,16 +220,21 @@ fn run(cli: Cli) -> Result<(), String> {
             let rows = if format == Format::Summary || rows_every == 0.0 { None } else { Some(rows_every) };
             let stdout = std::io::stdout();
             let mut out = BufWriter::new(stdout.lock());
-            if format == Format::Summary {
-                let summary = stream::summary(&sim).map_err(|e| format!("flight failed: {e}"))?;
-                let text = serde_json::to_string_pretty(&summary).expect("numbers serialize");
-                writeln!(out, "{text}").map_err(|e| e.to_string())?;
-            } else {
-                let ctx = hpr_service::output::FlightContext { mask: hpr_service::output::FieldMask::ALL };
-                let mut writer = hpr_service::output::Format::Ndjson.flight_writer(ctx);
-                if let Err(e) = stream::fly_to(&sim, rows, max_rows, &mut *writer, &mut out) {
-                    out.flush().ok();
-                    return Err(format!("flight failed: {e}"));
+            match format.output() {
+                None => {
+                    let summary = stream::summary(&sim).map_err(|e| format!("flight failed: {e}"))?;
+                    writeln!(out, "{}", output::units::pretty(&summary, units)).map_err(|e| e.to_string())?;
+                }
+                Some(f) => {
+                    if units != output::Units::Si && f != output::Format::Svg {
+                        return Err("--units imperial: for --format summary and svg; the data formats stay SI".into());
+                    }
+                    let ctx = output::FlightContext { units, ..output::FlightContext::of(&sim) };
+                    let mut writer = f.flight_writer(ctx);
+                    if let Err(e) = stream::fly_to(&sim, rows, max_rows, &mut *writer, &mut out) {
+                        out.flush().ok();
+                        return Err(format!("flight failed: {e}"));
+                    }
                 }
             }
             out.flush().map_err(|e| e.to_string())

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::examples;
-use crate::output::{FieldMask, FlightContext, Format, Record, Row};
+use crate::output::{FieldMask, FlightContext, Format, Record, Row, Units};
 use crate::wire::{FieldError, Flight};
 
 /// Why a request body was refused.
@@ -103,11 +103,14 @@ pub struct FlightOutput {
     /// How the flight is written (default `ndjson`).
     #[serde(default)]
     pub format: Format,
+    /// Units of the `svg` plots (`si` or `imperial`); numbers on the wire stay SI.
+    #[serde(default)]
+    pub units: Units,
 }
 
 impl Default for FlightOutput {
     fn default() -> Self {
-        Self { rows_every_s: default_rows_every(), fields: None, format: Format::default() }
+        Self { rows_every_s: default_rows_every(), fields: None, format: Format::default(), units: Units::default() }
     }
 }
 
@@ -117,6 +120,12 @@ impl FlightOutput {
             return Err(err(format!("{path}.rows_every_s"), "must be a finite number of seconds, 0 for none"));
         }
         self.mask(path)?;
+        if self.units != Units::Si && self.format != Format::Svg {
+            return Err(err(
+                format!("{path}.units"),
+                "imperial units are for the svg plots; numbers on the wire stay SI",
+            ));
+        }
         Ok(())
     }
 
@@ -170,6 +179,8 @@ pub struct CheckedFlight {
     pub mask: FieldMask,
     /// The format.
     pub format: Format,
+    /// Units of the plots.
+    pub units: Units,
     /// Most rows.
     pub max_rows: u64,
 }
@@ -177,7 +188,7 @@ pub struct CheckedFlight {
 impl CheckedFlight {
     /// What the flight's writer is told before it starts.
     pub fn context(&self) -> FlightContext {
-        FlightContext { mask: self.mask }
+        FlightContext { mask: self.mask, units: self.units, ..FlightContext::of(&self.sim) }
     }
 }
 
@@ -268,6 +279,7 @@ impl FlightRequest {
             rows_every_s: self.output.rows(),
             mask: self.output.mask("output")?,
             format: self.output.format,
+            units: self.output.units,
             max_rows: limits.max_rows,
         })
     }

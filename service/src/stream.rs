@@ -4,6 +4,7 @@
 
 use std::io::Write;
 
+use hpr_engine::frames::{Body, Vec3};
 use hpr_engine::recorder::{Event, Recorder, RecorderStop, Sample};
 use hpr_engine::sim::{SimError, Simulation};
 use hpr_engine::summary::SummaryRecorder;
@@ -14,8 +15,10 @@ use crate::output::{EventHead, FlightWriter, Row, Summary};
 /// the flight.
 struct Lines<'w, F: FnMut(Vec<u8>) -> Result<(), String>> {
     writer: &'w mut dyn FlightWriter,
+    cancel: &'w dyn Fn() -> bool,
     sink: F,
     site_h_m: f64,
+    dry_cg: Vec3<Body>,
     max_rows: u64,
     rows: u64,
     buf: Vec<u8>,
@@ -31,34 +34,60 @@ impl<F: FnMut(Vec<u8>) -> Result<(), String>> Lines<'_, F> {
     }
 }
 
+impl<F: FnMut(Vec<u8>) -> Result<(), String>> Lines<'_, F> {
+    fn watch(&self) -> Result<(), RecorderStop> {
+        if (self.cancel)() {
+            Err(RecorderStop { reason: "the flight was cancelled".into() })
+        } else {
+            Ok(())
+        }
+    }
+}
+
 impl<F: FnMut(Vec<u8>) -> Result<(), String>> Recorder for Lines<'_, F> {
+    fn step(&mut self, _s: &Sample) -> Result<(), RecorderStop> {
+        self.watch()
+    }
     fn row(&mut self, s: &Sample) -> Result<(), RecorderStop> {
+        self.watch()?;
         self.rows += 1;
         if self.rows > self.max_rows {
             return Err(RecorderStop { reason: format!("more than {} rows: raise the row interval", self.max_rows) });
         }
-        self.writer.row(&mut self.buf, &Row::of(s, self.site_h_m));
+        self.writer.row(&mut self.buf, &Row::of(s, self.site_h_m, &self.dry_cg));
         self.flush()
     }
     fn event(&mut self, e: &Event) -> Result<(), RecorderStop> {
-        self.writer.event(&mut self.buf, &EventHead::of(&e.kind), &Row::of(&e.sample, self.site_h_m));
+        self.watch()?;
+        self.writer.event(&mut self.buf, &EventHead::of(&e.kind), &Row::of(&e.sample, self.site_h_m, &self.dry_cg));
         self.flush()
     }
 }
 
 /// Flies `sim` (rows every `rows_every_s`, none for None, at most `max_rows`), writing its
-/// events and rows through `writer` to `sink` as they come, then the summary, or on failure an
-/// error. Returns the summary.
+/// events and rows through `writer` to `sink` as they come, then the summary, or on failure
+/// (`cancel` saying so at a step, a row or an event, or the sink refusing) an error. Returns
+/// the summary.
 pub fn fly<F: FnMut(Vec<u8>) -> Result<(), String>>(
     sim: &Simulation,
     rows_every_s: Option<f64>,
     max_rows: u64,
     writer: &mut dyn FlightWriter,
+    cancel: &dyn Fn() -> bool,
     sink: F,
 ) -> Result<Summary, SimError> {
     let mut sim = sim.clone();
     sim.settings.rows_every_s = rows_every_s;
-    let mut lines = Lines { writer, sink, site_h_m: sim.env.earth.site().h_m, max_rows, rows: 0, buf: Vec::new() };
+    let mut lines = Lines {
+        writer,
+        cancel,
+        sink,
+        site_h_m: sim.env.earth.site().h_m,
+        dry_cg: sim.vehicle.dry().cg(),
+        max_rows,
+        rows: 0,
+        buf: Vec::new(),
+    };
     let result = {
         let mut rec = SummaryRecorder::new(&sim, &mut lines);
         sim.run(&mut rec).map(|out| Summary::from(&rec.finish(&sim, &out)))
@@ -80,7 +109,9 @@ pub fn fly_to<W: Write>(
     writer: &mut dyn FlightWriter,
     out: &mut W,
 ) -> Result<Summary, SimError> {
-    fly(sim, rows_every_s, max_rows, writer, |chunk| out.write_all(&chunk).map_err(|e| format!("output: {e}")))
+    fly(sim, rows_every_s, max_rows, writer, &|| false, |chunk| {
+        out.write_all(&chunk).map_err(|e| format!("output: {e}"))
+    })
 }
 
 /// The flight's summary alone (no rows, nothing written).

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 pub use crate::output::{AggregateLine, Ellipse, Failed, Landing, ProgressLine, RunFailure, RunOutcome, Stats};
-use crate::output::{Format, Summary, SweepWriter};
+use crate::output::{Format, Landings, Site, Summary, SweepContext, SweepWriter, Units};
 use crate::request::{build_flight_with_tolerance, flight_from_value, resolve_flight, FlightLimits};
 use crate::wire::{FieldError, Flight, SWEEP_TOLERANCE};
 
@@ -48,11 +48,14 @@ pub struct SweepOutput {
     /// How the sweep is written (default `ndjson`).
     #[serde(default)]
     pub format: Format,
+    /// Units of the `svg` picture (`si` or `imperial`); numbers on the wire stay SI.
+    #[serde(default)]
+    pub units: Units,
 }
 
 impl Default for SweepOutput {
     fn default() -> Self {
-        Self { progress_every: default_progress_every(), format: Format::default() }
+        Self { progress_every: default_progress_every(), format: Format::default(), units: Units::default() }
     }
 }
 
@@ -195,6 +198,7 @@ pub struct SweepPlan {
     seed: u64,
     progress_every: u64,
     format: Format,
+    units: Units,
     limits: FlightLimits,
 }
 
@@ -260,6 +264,9 @@ impl SweepRequest {
         if self.output.progress_every == 0 {
             return Err(err("output.progress_every", "must be at least 1"));
         }
+        if self.output.units != Units::Si && self.output.format != Format::Svg {
+            return Err(err("output.units", "imperial units are for the svg picture; numbers on the wire stay SI"));
+        }
         let flight = resolve_flight(self.flight.as_ref(), self.example.as_deref(), &self.overrides)?;
         let base = build_flight_with_tolerance(&flight, &limits.flight, SWEEP_TOLERANCE)?;
         let base_doc = serde_json::to_value(&flight).expect("a flight serializes");
@@ -294,6 +301,7 @@ impl SweepRequest {
             seed: self.seed,
             progress_every: self.output.progress_every,
             format: self.output.format,
+            units: self.output.units,
             limits: limits.flight,
         })
     }
@@ -416,10 +424,21 @@ impl SweepPlan {
         self.format
     }
 
-    /// The same plan written in another format (the CLI's `--format`).
-    pub fn with_format(mut self, format: Format) -> Self {
+    /// The same plan written in another format and units (the CLI's `--format`, `--units`).
+    pub fn with_format(mut self, format: Format, units: Units) -> Self {
         self.format = format;
+        self.units = units;
         self
+    }
+
+    /// The writer of this sweep's format.
+    pub fn writer(&self) -> Box<dyn SweepWriter> {
+        self.format.sweep_writer(SweepContext {
+            units: self.units,
+            site: Site::of(&self.base.env.earth),
+            keys: self.params.iter().map(|p| p.key.clone()).collect(),
+            parachutes: self.base.parachutes.len(),
+        })
     }
 
     /// The unperturbed simulation.
@@ -576,6 +595,7 @@ impl Aggregator {
                 let (sa, sb) = (kf * l1.sqrt(), kf * l2.sqrt());
                 let mut en_pts = Vec::with_capacity(37);
                 let mut ll_pts = Vec::with_capacity(37);
+                let mut lonlat_pts = Vec::with_capacity(37);
                 for j in 0..=36 {
                     let phi = 2.0 * core::f64::consts::PI * (j % 36) as f64 / 36.0;
                     let (u, v) = (sa * phi.cos(), sb * phi.sin());
@@ -583,6 +603,7 @@ impl Aggregator {
                     en_pts.push([e, no]);
                     let g = earth.geodetic(&Vec3::<Launch>::new(e, no, 0.0));
                     ll_pts.push([g.lat_rad.to_degrees(), g.lon_rad.to_degrees()]);
+                    lonlat_pts.push([g.lon_rad.to_degrees(), g.lat_rad.to_degrees()]);
                 }
                 let bearing = (90.0 - theta.to_degrees()).rem_euclid(180.0);
                 ellipses.push(Ellipse {
@@ -596,6 +617,7 @@ impl Aggregator {
                     major_axis_bearing_deg: bearing,
                     east_north_m: en_pts,
                     lat_lon_deg: ll_pts,
+                    lon_lat_deg: lonlat_pts,
                 });
             }
         }
@@ -722,7 +744,7 @@ fn fly_batches(
         _ => None,
     };
     let mut tail = Vec::new();
-    writer.aggregate(&mut tail, &line);
+    writer.aggregate(&mut tail, &line, Landings { east_m: &agg.east, north_m: &agg.north });
     sink(tail, plan.runs).map_err(|reason| SweepStop::Sink { reason })?;
     Ok(line)
 }

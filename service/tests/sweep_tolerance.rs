@@ -19,7 +19,7 @@ fn sweep(body: Value) -> (Vec<Value>, Value) {
     let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     let mut text = Vec::new();
-    let mut writer = plan.format().sweep_writer();
+    let mut writer = plan.writer();
     run_sweep(&plan, &pool, 16, &|| false, &NoHooks, &mut *writer, |chunk, _| {
         text.extend_from_slice(&chunk);
         Ok(())

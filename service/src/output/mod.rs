@@ -10,10 +10,16 @@
 //! body's channel) after every call, so a format that can stream does, and one that cannot
 //! holds only what it must (see each writer's doc).
 
+mod csv;
+mod geojson;
+mod kml;
 pub mod model;
 mod ndjson;
+mod plot;
 pub mod record;
+mod svg;
 pub mod sweep;
+pub mod units;
 
 pub use model::{EventDetail, EventHead, EventName, Phase, Row, Summary, Termination};
 pub use ndjson::error_line as ndjson_error_line;
@@ -29,6 +35,17 @@ pub enum Format {
     /// Newline-delimited JSON, a line per event, row, run, progress step and summary.
     #[default]
     Ndjson,
+    /// Comma-separated values (RFC 4180) with a header: a flight's rows and events, or one line
+    /// per run of a sweep.
+    Csv,
+    /// A GeoJSON FeatureCollection (RFC 7946): the pad, the track or each run's landing and
+    /// apogee, the landing ellipses and the site's limits.
+    Geojson,
+    /// KML 2.2 for Google Earth: the same as GeoJSON, heights absolute (above sea level).
+    Kml,
+    /// An SVG picture: height, speed and acceleration against time for a flight; the landing
+    /// scatter with its ellipses for a sweep.
+    Svg,
 }
 
 impl Format {
@@ -37,6 +54,25 @@ impl Format {
         match self {
             // Not IANA-registered; the de facto type of the NDJSON specification (ndjson.org).
             Format::Ndjson => "application/x-ndjson",
+            // RFC 4180 §3 (text/csv, with the header line present).
+            Format::Csv => "text/csv; charset=utf-8; header=present",
+            // RFC 7946 §12.
+            Format::Geojson => "application/geo+json",
+            // IANA media types: registered by Google for KML 2.2 (OGC 07-147r2).
+            Format::Kml => "application/vnd.google-earth.kml+xml",
+            // SVG 1.1, Appendix P (image/svg+xml, registered with IANA).
+            Format::Svg => "image/svg+xml",
+        }
+    }
+
+    /// The file name extension of the format.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Ndjson => "ndjson",
+            Format::Csv => "csv",
+            Format::Geojson => "geojson",
+            Format::Kml => "kml",
+            Format::Svg => "svg",
         }
     }
 
@@ -44,14 +80,64 @@ impl Format {
     pub fn flight_writer(self, ctx: FlightContext) -> Box<dyn FlightWriter> {
         match self {
             Format::Ndjson => Box::new(ndjson::Ndjson::flight(ctx)),
+            Format::Csv => Box::new(csv::Csv::flight(ctx)),
+            Format::Geojson => Box::new(geojson::GeoJson::flight(ctx)),
+            Format::Kml => Box::new(kml::Kml::flight(ctx)),
+            Format::Svg => Box::new(svg::FlightSvg::new(ctx)),
         }
     }
 
     /// The writer of a sweep in this format.
-    pub fn sweep_writer(self) -> Box<dyn SweepWriter> {
+    pub fn sweep_writer(self, ctx: SweepContext) -> Box<dyn SweepWriter> {
         match self {
             Format::Ndjson => Box::new(ndjson::Ndjson::sweep()),
+            Format::Csv => Box::new(csv::Csv::sweep(ctx)),
+            Format::Geojson => Box::new(geojson::GeoJson::sweep(ctx)),
+            Format::Kml => Box::new(kml::Kml::sweep(ctx)),
+            Format::Svg => Box::new(svg::SweepSvg::new(ctx)),
         }
+    }
+}
+
+/// The units numbers are shown in to people: SI on the wire always; the CLI's summary and the
+/// SVG plots may show feet (US waivers are in feet).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq, utoipa::ToSchema, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Units {
+    /// Metres, m/s, m/s².
+    #[default]
+    Si,
+    /// Feet, ft/s, ft/s² (1 ft = 0.3048 m exactly).
+    Imperial,
+}
+
+/// The launch site, where the writers put the pad and from which they place everything else.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// Geodetic latitude (WGS84), degrees.
+    pub latitude_deg: f64,
+    /// Longitude, degrees east.
+    pub longitude_deg: f64,
+    /// Height above the WGS84 ellipsoid, m.
+    pub ellipsoidal_height_m: f64,
+    /// Height of sea level (the geoid) above the ellipsoid, m.
+    pub geoid_undulation_m: f64,
+}
+
+impl Site {
+    /// The site of an Earth.
+    pub fn of(earth: &hpr_engine::earth::Earth) -> Self {
+        let g = earth.site();
+        Site {
+            latitude_deg: g.lat_rad.to_degrees(),
+            longitude_deg: g.lon_rad.to_degrees(),
+            ellipsoidal_height_m: g.h_m,
+            geoid_undulation_m: earth.geoid_undulation_m(),
+        }
+    }
+    /// The pad's height above sea level, m.
+    pub fn elevation_m(&self) -> f64 {
+        self.ellipsoidal_height_m - self.geoid_undulation_m
     }
 }
 
@@ -60,6 +146,47 @@ impl Format {
 pub struct FlightContext {
     /// The row fields to write (formats that write rows).
     pub mask: FieldMask,
+    /// Units of the plots.
+    pub units: Units,
+    /// The launch site.
+    pub site: Site,
+    /// The parachutes' names, in the flight's order.
+    pub parachutes: Vec<String>,
+}
+
+impl FlightContext {
+    /// The context of a simulation, every row field, SI.
+    pub fn of(sim: &hpr_engine::sim::Simulation) -> Self {
+        FlightContext {
+            mask: FieldMask::ALL,
+            units: Units::Si,
+            site: Site::of(&sim.env.earth),
+            parachutes: sim.parachutes.iter().map(|p| p.name.clone()).collect(),
+        }
+    }
+}
+
+/// What a sweep's writer knows before the first run.
+#[derive(Clone, Debug)]
+pub struct SweepContext {
+    /// Units of the plots.
+    pub units: Units,
+    /// The launch site.
+    pub site: Site,
+    /// The dispersion's keys, in the order of each run's `sampled`.
+    pub keys: Vec<String>,
+    /// How many parachutes each run's flight has.
+    pub parachutes: usize,
+}
+
+/// The landing points of a sweep's runs that landed, in index order, m from the pad: what the
+/// formats that draw every landing at the end (SVG) hold, and all they hold.
+#[derive(Clone, Copy, Debug)]
+pub struct Landings<'a> {
+    /// East of the pad, m.
+    pub east_m: &'a [f64],
+    /// North of the pad, m.
+    pub north_m: &'a [f64],
 }
 
 /// Writes a flight: events and rows in time order, then the summary or an error.
@@ -81,8 +208,8 @@ pub trait SweepWriter: Send {
     fn run(&mut self, out: &mut Vec<u8>, run: &RunOutcome);
     /// A progress step.
     fn progress(&mut self, out: &mut Vec<u8>, progress: &ProgressLine);
-    /// The end of a sweep that ran.
-    fn aggregate(&mut self, out: &mut Vec<u8>, aggregate: &AggregateLine);
+    /// The end of a sweep that ran, with every landing point.
+    fn aggregate(&mut self, out: &mut Vec<u8>, aggregate: &AggregateLine, landings: Landings<'_>);
     /// The end of a stream that failed after it started.
     fn error(&mut self, out: &mut Vec<u8>, message: &str);
 }
@@ -92,12 +219,18 @@ mod tests {
     use super::*;
     use hpr_engine::recorder::Memory;
 
-    fn flown() -> (Memory, f64) {
+    use hpr_engine::sim::Simulation;
+
+    fn flown() -> (Memory, Simulation) {
         let mut sim = crate::examples::flight("hpr54-j").unwrap().build().unwrap();
         sim.settings.rows_every_s = Some(1.0);
         let mut mem = Memory::default();
         sim.run(&mut mem).unwrap();
-        (mem, sim.env.earth.site().h_m)
+        (mem, sim)
+    }
+
+    fn row(s: &hpr_engine::recorder::Sample, sim: &Simulation) -> Row {
+        Row::of(s, sim.env.earth.site().h_m, &sim.vehicle.dry().cg())
     }
 
     /// The NDJSON writer and serde's derive, which the OpenAPI schema describes, give the same
@@ -117,10 +250,10 @@ mod tests {
             #[serde(flatten)]
             row: &'a Row,
         }
-        let (mem, site_h) = flown();
-        let mut w = ndjson::Ndjson::flight(FlightContext { mask: FieldMask::ALL });
+        let (mem, sim) = flown();
+        let mut w = ndjson::Ndjson::flight(FlightContext::of(&sim));
         for s in &mem.rows {
-            let row = Row::of(s, site_h);
+            let row = row(s, &sim);
             let mut out = Vec::new();
             w.row(&mut out, &row);
             let derived = serde_json::to_string(&Tagged { r#type: "row", inner: &row }).unwrap() + "\n";
@@ -128,7 +261,7 @@ mod tests {
         }
         assert!(mem.events.len() >= 5);
         for e in &mem.events {
-            let (head, row) = (EventHead::of(&e.kind), Row::of(&e.sample, site_h));
+            let (head, row) = (EventHead::of(&e.kind), row(&e.sample, &sim));
             let mut out = Vec::new();
             w.event(&mut out, &head, &row);
             let ev = Event { head: &head, row: &row };
@@ -147,10 +280,10 @@ mod tests {
     /// with each value's text as the whole row writes it.
     #[test]
     fn regress_mask_keeps_fields_in_row_order() {
-        let (mem, site_h) = flown();
-        let row = Row::of(&mem.rows[3], site_h);
+        let (mem, sim) = flown();
+        let row = row(&mem.rows[3], &sim);
         let mask = FieldMask::of::<Row>(&["mach".to_string(), "t_s".to_string(), "q_wxyz".to_string()]).unwrap();
-        let mut w = ndjson::Ndjson::flight(FlightContext { mask });
+        let mut w = ndjson::Ndjson::flight(FlightContext { mask, ..FlightContext::of(&sim) });
         let mut out = Vec::new();
         w.row(&mut out, &row);
         let expect = format!(
@@ -166,8 +299,8 @@ mod tests {
     /// `Row::FIELDS` lists serde's keys, in order.
     #[test]
     fn regress_fields_are_the_serialized_keys() {
-        let (mem, site_h) = flown();
-        let v = serde_json::to_string(&Row::of(&mem.rows[0], site_h)).unwrap();
+        let (mem, sim) = flown();
+        let v = serde_json::to_string(&row(&mem.rows[0], &sim)).unwrap();
         let keys: Vec<String> = v
             .trim_matches(['{', '}'])
             .split(',')

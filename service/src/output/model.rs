@@ -2,6 +2,7 @@
 //! events' heads, and its [`Summary`]. Each derives serde and the OpenAPI schema, and is built
 //! once from the engine's `Sample` or `Summary` at the boundary.
 
+use hpr_engine::frames::{Body, Vec3};
 use hpr_engine::recorder::{self, EventKind, Sample};
 use hpr_engine::summary as engine;
 use serde::Serialize;
@@ -97,12 +98,16 @@ record! {
         cg_station_m: f64,
         /// Aerodynamic force in body axes, N.
         aero_force_body_n: [f64; 3],
+        /// Acceleration of the centre of dry mass, m/s² (kinematic: gravity's pull included, as
+        /// the summary's `max_accel_m_s2`).
+        accel_m_s2: f64,
     }
 }
 
 impl Row {
-    /// The row of a sample, heights from the pad's ellipsoidal height `site_h_m`.
-    pub fn of(s: &Sample, site_h_m: f64) -> Self {
+    /// The row of a sample, heights from the pad's ellipsoidal height `site_h_m`, the
+    /// acceleration of the body point `dry_cg` (the centre of dry mass).
+    pub fn of(s: &Sample, site_h_m: f64, dry_cg: &Vec3<Body>) -> Self {
         Row {
             t_s: s.t_s,
             phase: s.phase.into(),
@@ -125,6 +130,7 @@ impl Row {
             mass_kg: s.mass_kg,
             cg_station_m: s.cg_station_m,
             aero_force_body_n: [s.aero_force.x(), s.aero_force.y(), s.aero_force.z()],
+            accel_m_s2: s.velocity_and_acceleration_of(dry_cg).1.norm(),
         }
     }
 }
@@ -313,6 +319,55 @@ record! {
         steps: u64,
         /// Derivative evaluations.
         evaluations: u64,
+        /// Latitude of the centre of mass at apogee (WGS84), degrees.
+        apogee_latitude_deg: Option<f64>,
+        /// Longitude at apogee, degrees east.
+        apogee_longitude_deg: Option<f64>,
+        /// Latitude of the centre of mass at ground contact (WGS84), degrees.
+        landing_latitude_deg: Option<f64>,
+        /// Longitude at ground contact, degrees east.
+        landing_longitude_deg: Option<f64>,
+        /// The vertical part of the impact: the rate at which the centre of mass's height falls
+        /// at ground contact, m/s (positive down).
+        impact_vertical_speed_m_s: Option<f64>,
+        /// Per parachute, in the flight's order: the rate the height falls at the end of the
+        /// stage it was the last to open (at the next opening or at ground contact), m/s; null
+        /// if it never opened, or opened together with the next.
+        descent_rate_m_s: Vec<Option<f64>>,
+    }
+}
+
+impl Summary {
+    /// A summary of a flight that reported nothing, with room for `parachutes` descent rates:
+    /// the shape of a sweep's summaries before any has flown (the CSV header).
+    pub fn prototype(parachutes: usize) -> Self {
+        Summary {
+            termination: Termination::TimeCap,
+            apogee_agl_m: None,
+            apogee_time_s: None,
+            apogee_east_m: None,
+            apogee_north_m: None,
+            max_speed_m_s: 0.0,
+            max_mach: 0.0,
+            max_accel_m_s2: 0.0,
+            max_accel_powered_m_s2: 0.0,
+            rail_exit_time_s: None,
+            rail_exit_speed_m_s: None,
+            burnout_time_s: None,
+            impact_time_s: None,
+            impact_speed_m_s: None,
+            landing_east_m: None,
+            landing_north_m: None,
+            static_margin_cal: None,
+            steps: 0,
+            evaluations: 0,
+            apogee_latitude_deg: None,
+            apogee_longitude_deg: None,
+            landing_latitude_deg: None,
+            landing_longitude_deg: None,
+            impact_vertical_speed_m_s: None,
+            descent_rate_m_s: vec![None; parachutes],
+        }
     }
 }
 
@@ -338,6 +393,12 @@ impl From<&engine::Summary> for Summary {
             static_margin_cal: s.static_margin_cal,
             steps: s.steps,
             evaluations: s.evaluations,
+            apogee_latitude_deg: s.apogee_lat_lon_deg.map(|p| p.0),
+            apogee_longitude_deg: s.apogee_lat_lon_deg.map(|p| p.1),
+            landing_latitude_deg: s.landing_lat_lon_deg.map(|p| p.0),
+            landing_longitude_deg: s.landing_lat_lon_deg.map(|p| p.1),
+            impact_vertical_speed_m_s: s.impact_vertical_speed_m_s,
+            descent_rate_m_s: s.descent_rate_m_s.clone(),
         }
     }
 }

@@ -5,7 +5,8 @@
 
 use super::record::{json_members, FieldMask};
 use super::{
-    AggregateLine, EventHead, FlightContext, FlightWriter, ProgressLine, Row, RunOutcome, Summary, SweepWriter,
+    AggregateLine, EventHead, FlightContext, FlightWriter, Landings, ProgressLine, Row, RunOutcome, Summary,
+    SweepWriter,
 };
 
 /// The NDJSON writer (flight or sweep).
@@ -91,7 +92,7 @@ impl SweepWriter for Ndjson {
         out.push(b'\n');
     }
 
-    fn aggregate(&mut self, out: &mut Vec<u8>, aggregate: &AggregateLine) {
+    fn aggregate(&mut self, out: &mut Vec<u8>, aggregate: &AggregateLine, _landings: Landings<'_>) {
         json(out, aggregate);
         out.push(b'\n');
     }

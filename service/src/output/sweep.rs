@@ -75,6 +75,8 @@ pub struct Ellipse {
     pub east_north_m: Vec<[f64; 2]>,
     /// The same polygon as [latitude, longitude], degrees (heights ignored).
     pub lat_lon_deg: Vec<[f64; 2]>,
+    /// The same polygon as [longitude, latitude], degrees, the order of GeoJSON and KML.
+    pub lon_lat_deg: Vec<[f64; 2]>,
 }
 
 /// The landing points' statistics.

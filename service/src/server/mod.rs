@@ -33,6 +33,7 @@ use tower_http::request_id::{MakeRequestId, PropagateRequestIdLayer, RequestId, 
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::examples;
+use crate::output::Format;
 use crate::request::{parse_body, FlightLimits, FlightRequest};
 use crate::stream;
 use crate::sweep::{run_sweep, RunHooks, SweepLimits, SweepRequest, SweepStop};
@@ -283,15 +284,18 @@ pub async fn serve(
     }
 }
 
-/// Turns the channel into a response body that ends with an error line on shutdown.
-fn ndjson(rx: mpsc::Receiver<Bytes>, token: CancellationToken) -> Response {
-    let s = futures_util::stream::unfold((rx, token, false), |(mut rx, token, done)| async move {
+/// Turns the channel into a response body of `format`. An NDJSON body ends with an error line
+/// on shutdown at once; the other formats end with their own error ending, which the stopped
+/// work writes (an unclosed document would not parse).
+fn stream_body(rx: mpsc::Receiver<Bytes>, token: CancellationToken, format: Format) -> Response {
+    let ndjson = format == Format::Ndjson;
+    let s = futures_util::stream::unfold((rx, token, false), move |(mut rx, token, done)| async move {
         if done {
             return None;
         }
         tokio::select! {
             biased;
-            _ = token.cancelled() => {
+            _ = token.cancelled(), if ndjson => {
                 let mut line = stream::error_line("the server is shutting down").into_bytes();
                 line.push(b'\n');
                 Some((Ok::<_, Infallible>(Bytes::from(line)), (rx, token, true)))
@@ -301,7 +305,7 @@ fn ndjson(rx: mpsc::Receiver<Bytes>, token: CancellationToken) -> Response {
     });
     let mut r = Response::new(Body::from_stream(s));
     let h = r.headers_mut();
-    h.insert(header::CONTENT_TYPE, HeaderValue::from_static("application/x-ndjson"));
+    h.insert(header::CONTENT_TYPE, HeaderValue::from_static(format.content_type()));
     h.insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
     h.insert("x-accel-buffering", HeaderValue::from_static("no"));
     r
@@ -334,7 +338,13 @@ fn slot(state: &AppState, sem: &Arc<Semaphore>, what: &str) -> Result<OwnedSemap
     post, path = "/flights", tag = "flights",
     request_body = FlightRequest,
     responses(
-        (status = 200, description = "NDJSON: `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line). The same bytes as `hpr fly --rows-every R` for the same flight.", content_type = "application/x-ndjson", body = openapi::FlightStreamLine),
+        (status = 200, description = "The flight in `output.format`. `ndjson` (the default): `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line), the same bytes as `hpr fly --rows-every R`. `csv`: a header, then a line per row and event (`event` empty for a row). `geojson`: a FeatureCollection (pad, track, events, apogee, landing, summary). `kml`: the same for Google Earth. `svg`: height, speed and acceleration against time. Each streams what it can; see docs/service.md.", content(
+            (openapi::FlightStreamLine = "application/x-ndjson"),
+            (String = "text/csv"),
+            (openapi::FeatureCollection = "application/geo+json"),
+            (String = "application/vnd.google-earth.kml+xml"),
+            (String = "image/svg+xml"),
+        )),
         (status = 400, description = "Malformed JSON", body = error::ErrorBody),
         (status = 413, description = "Body too large", body = error::ErrorBody),
         (status = 422, description = "A value is wrong; `path` names it", body = error::ErrorBody),
@@ -363,6 +373,7 @@ async fn start_flight(state: &AppState, body: Result<Bytes, BytesRejection>) -> 
     let req: FlightRequest = parse_body(&body)?;
     let limits = state.0.settings.flight_limits();
     let checked = on_pool(state, move || req.check(&limits)).await?;
+    let format = checked.format;
     let permit = slot(state, &state.0.flights, "flight")?;
     let (tx, rx) = mpsc::channel::<Bytes>(state.0.settings.channel_capacity.max(1));
     let token = state.0.shutdown.clone();
@@ -375,10 +386,8 @@ async fn start_flight(state: &AppState, body: Result<Bytes, BytesRejection>) -> 
         m.pool_busy.fetch_add(1, Relaxed);
         let t0 = Instant::now();
         let mut writer = checked.format.flight_writer(checked.context());
-        let result = stream::fly(&checked.sim, checked.rows_every_s, checked.max_rows, &mut *writer, |chunk| {
-            if token.is_cancelled() {
-                return Err("the server is shutting down".into());
-            }
+        let cancel = || token.is_cancelled();
+        let result = stream::fly(&checked.sim, checked.rows_every_s, checked.max_rows, &mut *writer, &cancel, |chunk| {
             tx.blocking_send(Bytes::from(chunk)).map_err(|_| "the client went away".to_string())
         });
         m.flight_done(t0.elapsed(), false);
@@ -390,7 +399,7 @@ async fn start_flight(state: &AppState, body: Result<Bytes, BytesRejection>) -> 
         }
         drop(permit);
     });
-    Ok(ndjson(rx, state.0.shutdown.clone()))
+    Ok(stream_body(rx, state.0.shutdown.clone(), format))
 }
 
 struct Hooks<'a>(&'a Metrics);
@@ -410,7 +419,13 @@ impl RunHooks for Hooks<'_> {
     post, path = "/sweeps", tag = "sweeps",
     request_body = SweepRequest,
     responses(
-        (status = 200, description = "NDJSON: one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). The same bytes for any number of worker threads.", content_type = "application/x-ndjson", body = openapi::SweepStreamLine),
+        (status = 200, description = "The sweep in `output.format`, the same bytes for any number of worker threads. `ndjson` (the default): one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). `csv`: a header, then one line per run. `geojson`: a FeatureCollection (pad, each run's landing and apogee, the ellipses) with the aggregate. `kml`: the same for Google Earth. `svg`: the landing scatter with its ellipses.", content(
+            (openapi::SweepStreamLine = "application/x-ndjson"),
+            (String = "text/csv"),
+            (openapi::FeatureCollection = "application/geo+json"),
+            (String = "application/vnd.google-earth.kml+xml"),
+            (String = "image/svg+xml"),
+        )),
         (status = 400, description = "Malformed JSON", body = error::ErrorBody),
         (status = 413, description = "Body too large", body = error::ErrorBody),
         (status = 422, description = "A value is wrong; `path` names it", body = error::ErrorBody),
@@ -429,6 +444,7 @@ async fn start_sweep(state: &AppState, body: Result<Bytes, BytesRejection>) -> R
     let req: SweepRequest = parse_body(&body)?;
     let limits = state.0.settings.sweep_limits();
     let plan = on_pool(state, move || req.check(&limits)).await?;
+    let format = plan.format();
     let permit = slot(state, &state.0.sweeps, "sweep")?;
     let (tx, rx) = mpsc::channel::<Bytes>(state.0.settings.channel_capacity.max(1));
     let token = state.0.shutdown.clone();
@@ -442,7 +458,7 @@ async fn start_sweep(state: &AppState, body: Result<Bytes, BytesRejection>) -> R
         let _g = span.enter();
         let t0 = Instant::now();
         let cancel = || token.is_cancelled() || tx.is_closed();
-        let mut writer = plan.format().sweep_writer();
+        let mut writer = plan.writer();
         let result = run_sweep(
             &plan,
             &inner.pool,
@@ -469,7 +485,7 @@ async fn start_sweep(state: &AppState, body: Result<Bytes, BytesRejection>) -> R
         state.0.metrics.sweeps_active.fetch_sub(1, Relaxed);
         return Err(ApiError::busy("sweep", state.0.settings.retry_after_s));
     }
-    Ok(ndjson(rx, state.0.shutdown.clone()))
+    Ok(stream_body(rx, state.0.shutdown.clone(), format))
 }
 
 /// An embedded example's name and description.

@@ -68,6 +68,34 @@ pub enum SweepStreamLine {
     Error(ErrorLineSchema),
 }
 
+/// A GeoJSON feature (RFC 7946 §3.2); `properties.kind` says what it is (`pad`, `track`,
+/// `event`, `apogee`, `landing`, `summary`, `ellipse`, ...).
+#[derive(Serialize, utoipa::ToSchema)]
+pub struct Feature {
+    /// Always `Feature`.
+    pub r#type: String,
+    /// What it is and its numbers.
+    #[schema(value_type = Object)]
+    pub properties: serde_json::Value,
+    /// A Point, LineString or Polygon on WGS84, [longitude, latitude, height above the
+    /// ellipsoid]; null for the summary.
+    #[schema(value_type = Option<Object>)]
+    pub geometry: Option<serde_json::Value>,
+}
+
+/// The `geojson` output (RFC 7946 §3.3).
+#[derive(Serialize, utoipa::ToSchema)]
+pub struct FeatureCollection {
+    /// Always `FeatureCollection`.
+    pub r#type: String,
+    /// The features.
+    pub features: Vec<Feature>,
+    /// A sweep's aggregate (a foreign member, RFC 7946 §6.1).
+    pub aggregate: Option<AggregateLine>,
+    /// Why a stream that failed after it started ended.
+    pub error: Option<String>,
+}
+
 /// The API.
 #[derive(OpenApi)]
 #[openapi(
