@@ -10,8 +10,8 @@
 //! the others still fly.
 //!
 //! The drag hpr flies is a [`DragSource`]: the example's shipped curve, or hpr's own drag computed
-//! from the geometry in the inputs, which needs the aerodynamics from geometry (issue 10) and is
-//! refused with that reason until it lands.
+//! from the geometry in the inputs (the same converted flight with its declared drag removed, so
+//! that the wire computes it; refused with the wire's reason where the build cannot).
 
 use std::path::Path;
 
@@ -170,13 +170,13 @@ fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
 
 /// Converts and flies one case with one drag source.
 fn fly(case: &Case, env: &str, drag: DragSource) -> Result<(Weather, f64), ValidateError> {
-    let converted = case.convert(DragVariant::A, env)?;
+    let mut converted = case.convert(DragVariant::A, env)?;
     if drag == DragSource::Computed {
-        return Err(ValidateError::Field {
-            case: case.name.clone(),
-            field: "drag".into(),
-            reason: "computed drag needs the aerodynamics from the geometry (issue 10), not in this build".into(),
-        });
+        // No declared drag: the wire computes it from the geometry the converter put on it
+        // (refused, with the wire's reason, where the build has no computed drag).
+        let aero = &mut converted.flight.rocket.aerodynamics;
+        aero.power_off_drag = None;
+        aero.power_on_drag = None;
     }
     let m = crate::measure::fly(&converted)?;
     let apogee = m.apogee_agl_m.ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })?;
