@@ -59,31 +59,31 @@ paths:
         required: true
       responses:
         '200':
-          description: 'The flight in `output.format`. `ndjson` (the default): `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line), the same bytes as `hpr fly --rows-every R`. `csv`: a header, then a line per row and event (`event` empty for a row). `geojson`: a FeatureCollection (pad, track, events, apogee, landing, summary). `kml`: the same for Google Earth. `svg`: height, speed and acceleration against time. Each streams what it can; see docs/service.md.'
+          description: 'NDJSON: `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line). The same bytes as `hpr fly --rows-every R` for the same flight.'
           content:
             application/x-ndjson:
               schema:
                 $ref: '#/components/schemas/FlightStreamLine'
-            text/csv:
-              schema:
-                type: string
-            application/geo+json:
-              schema:
-                $ref: '#/components/schemas/FeatureCollection'
-            application/vnd.google-earth.kml+xml:
-              schema:
-                type: string
-            image/svg+xml:
-              schema:
-                type: string
         '400':
           description: Malformed JSON
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
+        '408':
+          description: The body did not arrive in time
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
         '413':
           description: Body too large
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '415':
+          description: The body is not declared as JSON
           content:
             application/json:
               schema:
@@ -128,7 +128,9 @@ paths:
     get:
       tags:
       - health
-      summary: The server takes new work (503 once it is shutting down).
+      summary: |-
+        The server takes new work: 503 once it is shutting down, or while its workers are wedged
+        (jobs waiting and none finished for `HPR_WEDGED_S`).
       operationId: readyz
       responses:
         '200':
@@ -155,25 +157,19 @@ paths:
         required: true
       responses:
         '200':
-          description: 'The sweep in `output.format`, the same bytes for any number of worker threads. `ndjson` (the default): one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). `csv`: a header, then one line per run. `geojson`: a FeatureCollection (pad, each run''s landing and apogee, the ellipses) with the aggregate. `kml`: the same for Google Earth. `svg`: the landing scatter with its ellipses.'
+          description: 'NDJSON: one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). The same bytes for any number of worker threads.'
           content:
             application/x-ndjson:
               schema:
                 $ref: '#/components/schemas/SweepStreamLine'
-            text/csv:
-              schema:
-                type: string
-            application/geo+json:
-              schema:
-                $ref: '#/components/schemas/FeatureCollection'
-            application/vnd.google-earth.kml+xml:
-              schema:
-                type: string
-            image/svg+xml:
-              schema:
-                type: string
         '400':
           description: Malformed JSON
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '408':
+          description: The body did not arrive in time
           content:
             application/json:
               schema:
@@ -184,8 +180,14 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
+        '415':
+          description: The body is not declared as JSON
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
         '422':
-          description: A value is wrong; `path` names it
+          description: A value is wrong (`invalid_value`), or the sweep is over the server's budget (`over_budget`); `path` names it
           content:
             application/json:
               schema:
@@ -565,8 +567,9 @@ components:
         count:
           type: integer
           format: int32
-          description: Number of fins.
-          minimum: 0
+          description: Number of fins, 1 to 64.
+          maximum: 64
+          minimum: 1
         cross_section:
           $ref: '#/components/schemas/CrossSectionSpec'
           description: Cross-section of the edges (default square).
@@ -678,6 +681,13 @@ components:
       - method_not_allowed
       - busy
       - shutting_down
+      - unsupported_media_type
+      - request_timeout
+      - over_budget
+      - unauthorized
+      - rate_limited
+      - quota_exceeded
+      - internal
     ErrorDetail:
       type: object
       description: The error's details.
@@ -796,53 +806,6 @@ components:
           format: int64
           description: All failed runs.
           minimum: 0
-    Feature:
-      type: object
-      description: |-
-        A GeoJSON feature (RFC 7946 §3.2); `properties.kind` says what it is (`pad`, `track`,
-        `event`, `apogee`, `landing`, `summary`, `ellipse`, ...).
-      required:
-      - type
-      - properties
-      properties:
-        geometry:
-          type:
-          - object
-          - 'null'
-          description: |-
-            A Point, LineString or Polygon on WGS84, [longitude, latitude, height above the
-            ellipsoid]; null for the summary.
-        properties:
-          type: object
-          description: What it is and its numbers.
-        type:
-          type: string
-          description: Always `Feature`.
-    FeatureCollection:
-      type: object
-      description: The `geojson` output (RFC 7946 §3.3).
-      required:
-      - type
-      - features
-      properties:
-        aggregate:
-          oneOf:
-          - $ref: '#/components/schemas/AggregateLine'
-            description: A sweep's aggregate (a foreign member, RFC 7946 §6.1).
-          - type: 'null'
-        error:
-          type:
-          - string
-          - 'null'
-          description: Why a stream that failed after it started ended.
-        features:
-          type: array
-          items:
-            $ref: '#/components/schemas/Feature'
-          description: The features.
-        type:
-          type: string
-          description: Always `FeatureCollection`.
     FinSetSpec:
       type: object
       description: A set of trapezoidal fins.
@@ -872,8 +835,9 @@ components:
         count:
           type: integer
           format: int32
-          description: Number of fins.
-          minimum: 0
+          description: Number of fins, 1 to 64.
+          maximum: 64
+          minimum: 1
         cross_section:
           $ref: '#/components/schemas/CrossSectionSpec'
           description: Cross-section of the edges (default square).
@@ -1124,8 +1088,9 @@ components:
         count:
           type: integer
           format: int32
-          description: Number of fins.
-          minimum: 0
+          description: Number of fins, 1 to 64.
+          maximum: 64
+          minimum: 1
         cross_section:
           $ref: '#/components/schemas/CrossSectionSpec'
           description: Cross-section of the edges (default square).
@@ -2752,8 +2717,9 @@ components:
         count:
           type: integer
           format: int32
-          description: Number of tubes.
-          minimum: 0
+          description: Number of tubes, 1 to 64.
+          maximum: 64
+          minimum: 1
         finish:
           $ref: '#/components/schemas/FinishSpec'
           description: Surface finish (default regular paint, 60 µm).

@@ -36,6 +36,11 @@ fn invalid(field: impl Into<String>, reason: impl Into<String>) -> MotorError {
     MotorError::Invalid { field: field.into(), reason: reason.into() }
 }
 
+/// The least time between two points of a thrust curve, s: above the integrator's sliver,
+/// 1e-10·(t + 1) s, for any t below 10^4 s, and a thousandth of the finest spacing in 46
+/// published `.eng` curves (1 ms).
+pub const MIN_KNOT_SPACING_S: f64 = 1e-6;
+
 /// A thrust curve: thrust (N) against time from ignition (s), linear between its points, zero
 /// before the first and after the last.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,6 +100,17 @@ impl ThrustCurve {
                 return Err(invalid(
                     format!("thrust_curve[{i}]"),
                     format!("time {t} s is not after the previous point's {} s", points[i - 1].0),
+                ));
+            }
+            // Each knot is a stop time of the integrator: knots closer than it resolves would
+            // leave intervals it can only step over (ode's sliver is 1e-10·(t + 1) s).
+            let prev = if i > 0 { points[i - 1].0 } else { 0.0 };
+            if t > prev && t - prev < MIN_KNOT_SPACING_S {
+                return Err(invalid(
+                    format!("thrust_curve[{i}]"),
+                    format!(
+                        "time {t} s is less than {MIN_KNOT_SPACING_S} s after the previous point's {prev} s: closer than the integrator resolves"
+                    ),
                 ));
             }
         }

@@ -67,8 +67,8 @@ pub enum StepError<E> {
     System(E),
     /// The adaptive step shrank below the smallest step that still moves `t`, 16ε·max(|t|, 1)
     /// (about 3.6e-15·max(|t|, 1) s).
-    /// It is also returned when a step is asked for from `t` at or beyond `t_max`, or with a
-    /// step that is not a positive number.
+    /// It is also returned when a step is asked for from `t` at or beyond `t_max`, with a
+    /// step that is not a positive number, or after 400 rejected trials of one step.
     #[error("step size fell below the smallest step that moves t (t = {t_s} s)")]
     StepTooSmall {
         /// Where.
@@ -207,6 +207,12 @@ const ALPHA: f64 = 0.2 - 0.75 * BETA;
 /// accurate step does not inflate the next step's growth.
 const ERR_OLD_MIN: f64 = 1e-4;
 
+/// Rejected trials of one step before it fails with `StepTooSmall`. A rejection shrinks the
+/// step by at least SAFETY = 0.9 (err > 1), so 400 of them span 0.9^400 ≈ 5e-19: more than any
+/// step from a 3600 s interval down to the smallest step, which ends it first; this bound holds
+/// even where that one cannot.
+const MAX_REJECTIONS: u32 = 400;
+
 /// The smallest step allowed at `t`: 16 units in the last place of max(|t|, 1). A smaller step
 /// would leave t + h equal to t, or nearly so, and stall the integration.
 #[inline]
@@ -254,7 +260,8 @@ impl<const N: usize> Stepper<N> {
 
     /// Takes one accepted step from (t, y), whose derivative is `f0`, ending no later than
     /// `t_max` (landing on it exactly when the step would pass it). Rejected trial steps are
-    /// retried inside; `evaluations` counts the derivative calls made.
+    /// retried inside, each shorter than the last, at most 400 times before `StepTooSmall`;
+    /// `evaluations` counts the derivative calls made.
     ///
     /// A step that would stop short of `t_max` by less than about 1e-10·(|t| + 1) is stretched
     /// to land on `t_max` too. Landing sets `t1 = t_max` bit for bit. When the step was
@@ -435,8 +442,16 @@ impl<const N: usize> Stepper<N> {
         };
         let mut k = Stages::new(f0);
         let mut rejected = false;
+        let mut rejections = 0u32;
+        let mut last_try = f64::INFINITY;
         loop {
-            let (h_try, t1) = clip(t, h, t_max);
+            let (mut h_try, mut t1) = clip(t, h, t_max);
+            if h_try >= last_try {
+                // The stretch onto t_max gave back the size just rejected (an interval shorter
+                // than the sliver): try the shrunk step as it is, so each trial is shorter.
+                (h_try, t1) = (h, t + h);
+            }
+            last_try = h_try;
             let landing = t1 == t_max;
             // A landing step may be as short as the remaining interval; any other step must
             // still move t. `!(h >= ..)` also stops a NaN step.
@@ -466,6 +481,10 @@ impl<const N: usize> Stepper<N> {
             // Rejected (or a non-finite error, which `err <= 1` also rejects): shrink by the
             // same formula without the PI term, at most by FAC_MIN (dopri5.f).
             rejected = true;
+            rejections += 1;
+            if rejections > MAX_REJECTIONS {
+                return Err(StepError::StepTooSmall { t_s: t });
+            }
             let fac = if err.is_finite() { (SAFETY * err.powf(-ALPHA)).max(FAC_MIN) } else { FAC_MIN };
             h = h_try * fac.min(1.0);
         }

@@ -514,3 +514,34 @@ fn analytic_find_root_flat_and_tight() {
     let x = find_root(|x| x - 1.0 - 0.5 * f64::EPSILON, 1.0, b, -0.5 * f64::EPSILON, 0.5 * f64::EPSILON, 0.0);
     assert_eq!(x, b);
 }
+
+/// Issue 11, defect 1: an interval shorter than the stepper's sliver (1e-10·(|t| + 1)) whose
+/// one landing step is rejected used to be retried at the same size for ever, since the
+/// shrunk step was stretched back onto the interval's end. On y′ = K·y with K = 1e20 the
+/// error of a step of 5e-14 s is about (K h)^5 ≫ 1, and of any step above the smallest,
+/// 3.6e-15 s (K h ≥ 3.6e5): each trial must now be shorter than the last, so the stepper ends in
+/// StepTooSmall at t = 0 after a few dozen trials (each at most 0.9 of the last), not never.
+/// The step runs on a thread and the test waits at most 20 s for it, so that the old hang
+/// fails the test instead of stalling it.
+#[test]
+fn regress_issue_11_rejected_landing_step_ends() {
+    struct Stiff;
+    impl System<1> for Stiff {
+        type Error = ();
+        fn deriv(&mut self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) -> Result<(), ()> {
+            dy[0] = 1e20 * y[0];
+            Ok(())
+        }
+    }
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut st = Stepper::<1>::new(Method::DormandPrince54 { rtol: 1e-8, atol: 1e-8 });
+        let r = st.step(&mut Stiff, 0.0, &[1.0], &[1e20], 5e-14);
+        let _ = tx.send((r.map(|s| s.t1), st.evaluations()));
+    });
+    let (r, evaluations) = rx.recv_timeout(std::time::Duration::from_secs(20)).expect("the step ended within 20 s");
+    println!("{r:?} after {evaluations} evaluations");
+    assert_eq!(r, Err(StepError::StepTooSmall { t_s: 0.0 }));
+    // At most 400 rejected trials of 6 evaluations, and the starting step's one.
+    assert!(evaluations <= 6 * 401 + 1, "{evaluations} evaluations");
+}

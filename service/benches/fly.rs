@@ -33,7 +33,7 @@ fn bench_fly(c: &mut Criterion) {
     g.bench_function("engine", |b| b.iter(|| sim.run(&mut Discard).unwrap()));
     g.bench_function("summary", |b| {
         b.iter(|| {
-            stream::fly(&sim, None, u64::MAX, &mut *ndjson(&sim), &|| false, |line| {
+            stream::fly(&sim, None, u64::MAX, &mut *ndjson(&sim), &|| None, |line| {
                 black_box(line);
                 Ok(())
             })

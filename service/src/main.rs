@@ -7,6 +7,55 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use hpr_service::{examples, output, stream, wire::Flight};
 
+/// The largest input file read by default, bytes: far above any flight or sweep description
+/// (the examples are 3 KB; a 10,000-point drag table is about 300 KB), far below a memory
+/// problem.
+const DEFAULT_MAX_INPUT_BYTES: u64 = 16 << 20;
+
+/// Why a command stopped.
+enum Failure {
+    /// stdout's reader went away (`hpr fly ... | head -1`): nothing more is wanted, so the
+    /// command ends quietly and successfully.
+    ClosedPipe,
+    /// A message for stderr, and exit code 1.
+    Message(String),
+}
+
+impl From<String> for Failure {
+    fn from(m: String) -> Self {
+        Failure::Message(m)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(m: &str) -> Self {
+        Failure::Message(m.to_string())
+    }
+}
+
+/// An error writing stdout: a closed pipe, or a message naming the output.
+fn output_error(e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure::ClosedPipe
+    } else {
+        Failure::Message(format!("output: {e}"))
+    }
+}
+
+/// Reads a file of at most `max` bytes, refusing a larger one before reading it.
+fn read_limited(path: &std::path::Path, max: u64) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let what = path.display();
+    let file = std::fs::File::open(path).map_err(|e| format!("{what}: {e}"))?;
+    let mut text = Vec::new();
+    // `take` bounds the read even where the length is unknown (a pipe, a growing file).
+    file.take(max.saturating_add(1)).read_to_end(&mut text).map_err(|e| format!("{what}: {e}"))?;
+    if text.len() as u64 > max {
+        return Err(format!("{what}: larger than {max} bytes (--max-input-bytes)"));
+    }
+    Ok(text)
+}
+
 #[derive(Parser)]
 #[command(name = "hpr", version, about = "Six-degree-of-freedom flight simulation of high-power rockets")]
 struct Cli {
@@ -64,6 +113,9 @@ enum Command {
         /// The most rows a flight may print.
         #[arg(long, default_value_t = 1_000_000)]
         max_rows: u64,
+        /// The largest flight file read, bytes.
+        #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
+        max_input_bytes: u64,
     },
     /// List the embedded examples.
     Examples,
@@ -91,6 +143,9 @@ enum Command {
         /// Units of the SVG picture (default: the file's `output.units`).
         #[arg(long, value_enum)]
         units: Option<output::Units>,
+        /// The largest sweep file read, bytes.
+        #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
+        max_input_bytes: u64,
     },
     /// Serve the HTTP API (settings from flags or HPR_* environment variables).
     Serve {
@@ -106,11 +161,12 @@ fn sweep(
     quiet: bool,
     format: Option<output::Format>,
     units: Option<output::Units>,
-) -> Result<(), String> {
+    max_input: u64,
+) -> Result<(), Failure> {
     use hpr_service::request::{parse_body, FlightLimits};
-    use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
+    use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest, SweepStop};
     use std::io::IsTerminal;
-    let text = std::fs::read(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let text = read_limited(&file, max_input)?;
     let req: SweepRequest = parse_body(&text).map_err(|e| format!("{}: {e}", file.display()))?;
     let plan = req
         .check(&SweepLimits { max_runs: u64::MAX, flight: FlightLimits::default() })
@@ -122,13 +178,19 @@ fn sweep(
     let mut out = BufWriter::new(stdout.lock());
     let total = plan.runs;
     let t0 = std::time::Instant::now();
+    let mut closed = false;
     let mut writer = plan.writer();
     let result = run_sweep(&plan, &pool, batch, &|| false, &NoHooks, &mut *writer, |chunk, done| {
-        out.write_all(&chunk).map_err(|e| format!("output: {e}"))?;
+        out.write_all(&chunk).map_err(|e| {
+            closed |= e.kind() == std::io::ErrorKind::BrokenPipe;
+            e.to_string()
+        })?;
         if bar {
             const W: u64 = 30;
             let filled = (done * W / total.max(1)) as usize;
-            eprint!(
+            // A progress bar that cannot be drawn is no reason to stop the sweep.
+            let _ = write!(
+                std::io::stderr(),
                 "\r[{}{}] {done}/{total} runs, {:.1} s",
                 "#".repeat(filled),
                 " ".repeat(W as usize - filled),
@@ -138,48 +200,71 @@ fn sweep(
         Ok(())
     });
     if bar {
-        eprintln!();
+        let _ = writeln!(std::io::stderr());
     }
-    out.flush().map_err(|e| e.to_string())?;
-    result.map(|_| ()).map_err(|e| format!("sweep failed: {e}"))
+    // The sweep's error line (if any) was written by `run_sweep`.
+    match result {
+        Ok(_) => out.flush().map_err(output_error),
+        Err(_) if closed => Err(Failure::ClosedPipe),
+        Err(SweepStop::Sink { reason }) => Err(Failure::Message(format!("output: {reason}"))),
+        Err(e) => {
+            out.flush().ok();
+            Err(Failure::Message(format!("sweep failed: {e}")))
+        }
+    }
 }
 
-fn serve(settings: hpr_service::server::Settings) -> Result<(), String> {
+fn serve(settings: hpr_service::server::Settings) -> Result<(), Failure> {
     use hpr_service::server::{init_logging, serve, AppState};
+    // Bad settings are refused before anything starts, each with its variable and the reason.
+    settings.check().map_err(|e| format!("settings: {e}"))?;
     init_logging(settings.log_json);
-    let io_threads = settings.io_threads.max(1);
     let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(io_threads)
+        .worker_threads(settings.io_threads)
         .enable_all()
         .build()
         .map_err(|e| e.to_string())?;
-    rt.block_on(async move {
-        let state = AppState::new(settings.clone()).map_err(|e| e.to_string())?;
+    let r: Result<(), String> = rt.block_on(async move {
         let listener =
             tokio::net::TcpListener::bind(settings.addr).await.map_err(|e| format!("{}: {e}", settings.addr))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
-        let shown = serde_json::to_string(&settings).expect("settings serialize");
+        let state = AppState::new(settings.clone()).map_err(|e| e.to_string())?;
+        let shown = settings.shown();
         tracing::info!(settings = %shown, pool_threads = state.pool_threads(), "settings");
-        eprintln!("hpr: settings {shown} (flight pool: {} threads)", state.pool_threads());
-        eprintln!("hpr: listening on {addr}");
+        let mut err = std::io::stderr();
+        let _ = writeln!(err, "hpr: settings {shown} (sweep pool: {} threads)", state.pool_threads());
+        for warning in settings.warnings() {
+            tracing::warn!("{warning}");
+            let _ = writeln!(err, "hpr: warning: {warning}");
+        }
+        let _ = writeln!(err, "hpr: listening on {addr}");
         let signal = async {
-            let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
-                .expect("a SIGTERM handler installs");
-            tokio::select! {
-                _ = term.recv() => {}
-                _ = tokio::signal::ctrl_c() => {}
+            match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+                Ok(mut term) => {
+                    tokio::select! {
+                        _ = term.recv() => {}
+                        _ = tokio::signal::ctrl_c() => {}
+                    }
+                }
+                Err(_) => {
+                    let _ = tokio::signal::ctrl_c().await;
+                }
             }
         };
         serve(listener, state, signal).await.map_err(|e| e.to_string())?;
         tracing::info!("stopped");
         Ok(())
-    })
+    });
+    // The drain has its own limit; whatever is left is not waited for.
+    rt.shutdown_timeout(std::time::Duration::from_secs(1));
+    r.map_err(Failure::Message)
 }
 
-fn load(file: Option<std::path::PathBuf>, example: Option<String>) -> Result<Flight, String> {
+fn load(file: Option<std::path::PathBuf>, example: Option<String>, max_input: u64) -> Result<Flight, String> {
     let (text, what) = match (file, example) {
         (Some(path), None) => (
-            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+            String::from_utf8(read_limited(&path, max_input)?)
+                .map_err(|_| format!("{}: not UTF-8 text", path.display()))?,
             path.display().to_string(),
         ),
         (None, Some(name)) => (
@@ -193,37 +278,39 @@ fn load(file: Option<std::path::PathBuf>, example: Option<String>) -> Result<Fli
     Flight::from_json(&text).map_err(|e| format!("{what}: invalid flight JSON: {e}"))
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Failure> {
+    let stdout = std::io::stdout();
     match cli.command {
         Command::Examples => {
+            let mut out = BufWriter::new(stdout.lock());
             for (name, about, _) in examples::EXAMPLES {
-                println!("{name}\t{about}");
+                writeln!(out, "{name}\t{about}").map_err(output_error)?;
             }
-            Ok(())
+            out.flush().map_err(output_error)
         }
         Command::Example { name } => {
-            let text =
-                examples::text(&name).ok_or_else(|| format!("no example named {name:?}; `hpr examples` lists them"))?;
-            print!("{text}");
-            Ok(())
+            let text = examples::text(&name).ok_or_else(|| {
+                format!("no example named {:?}; `hpr examples` lists them", hpr_service::request::clip(&name, 64))
+            })?;
+            let mut out = stdout.lock();
+            out.write_all(text.as_bytes()).and_then(|_| out.flush()).map_err(output_error)
         }
-        Command::Sweep { file, threads, batch, quiet, format, units } => {
-            sweep(file, threads, batch, quiet, format, units)
+        Command::Sweep { file, threads, batch, quiet, format, units, max_input_bytes } => {
+            sweep(file, threads, batch, quiet, format, units, max_input_bytes)
         }
         Command::Serve { settings } => serve(settings),
-        Command::Fly { file, example, rows_every, format, units, max_rows } => {
-            let flight = load(file, example)?;
+        Command::Fly { file, example, rows_every, format, units, max_rows, max_input_bytes } => {
+            let flight = load(file, example, max_input_bytes)?;
             let sim = flight.build().map_err(|e| format!("invalid flight: {e}"))?;
-            if !(rows_every >= 0.0 && rows_every.is_finite()) {
-                return Err("--rows-every: must be a finite number of seconds, 0 for none".into());
+            if !(rows_every == 0.0 || (rows_every >= hpr_engine::sim::MIN_ROW_INTERVAL_S && rows_every.is_finite())) {
+                return Err("--rows-every: must be 0 (no rows) or a finite number of seconds, at least 1e-6".into());
             }
             let rows = if format == Format::Summary || rows_every == 0.0 { None } else { Some(rows_every) };
-            let stdout = std::io::stdout();
             let mut out = BufWriter::new(stdout.lock());
             match format.output() {
                 None => {
                     let summary = stream::summary(&sim).map_err(|e| format!("flight failed: {e}"))?;
-                    writeln!(out, "{}", output::units::pretty(&summary, units)).map_err(|e| e.to_string())?;
+                    writeln!(out, "{}", output::units::pretty(&summary, units)).map_err(output_error)?;
                 }
                 Some(f) => {
                     if units != output::Units::Si && f != output::Format::Svg {
@@ -231,22 +318,39 @@ fn run(cli: Cli) -> Result<(), String> {
                     }
                     let ctx = output::FlightContext { units, ..output::FlightContext::of(&sim) };
                     let mut writer = f.flight_writer(ctx);
-                    if let Err(e) = stream::fly_to(&sim, rows, max_rows, &mut *writer, &mut out) {
+                    // The sink keeps the write's error, so that a closed pipe is told from a
+                    // flight that failed.
+                    let mut write_error = None;
+                    let result = stream::fly(&sim, rows, max_rows, &mut *writer, &|| None, |chunk| {
+                        if write_error.is_some() {
+                            return Err("output failed".into());
+                        }
+                        out.write_all(&chunk).map_err(|e| {
+                            let msg = e.to_string();
+                            write_error = Some(e);
+                            msg
+                        })
+                    });
+                    if let Some(e) = write_error {
+                        return Err(output_error(e));
+                    }
+                    if let Err(e) = result {
                         out.flush().ok();
-                        return Err(format!("flight failed: {e}"));
+                        return Err(Failure::Message(format!("flight failed: {e}")));
                     }
                 }
             }
-            out.flush().map_err(|e| e.to_string())
+            out.flush().map_err(output_error)
         }
     }
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("hpr: {msg}");
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Message(msg)) => {
+            // stderr may be closed too; there is nowhere left to say so.
+            let _ = writeln!(std::io::stderr(), "hpr: {msg}");
             ExitCode::FAILURE
         }
     }

@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 
 use hpr_engine::sim::Simulation;
+use serde::de::{MapAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -36,28 +37,158 @@ fn err(path: impl Into<String>, reason: impl Into<String>) -> FieldError {
     FieldError { path: path.into(), reason: reason.into() }
 }
 
-/// Parses a request body, naming the path of a field of the wrong shape.
-pub fn parse_body<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, RequestError> {
+/// At most `max` characters of `s`, control characters escaped (`\n`, `\u{1b}`), and "…" with
+/// the length left out when cut: what a client sent is echoed in errors and logs only so.
+pub fn clip(s: &str, max: usize) -> String {
+    let mut out = String::with_capacity(s.len().min(4 * max));
+    for (n, c) in s.chars().enumerate() {
+        if n == max {
+            out.push_str(&format!("…({} more bytes)", s.len() - s.char_indices().nth(n).map_or(s.len(), |x| x.0)));
+            return out;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// serde's words for the shapes it expected, in words a client's author knows: no Rust type
+/// names in a reason.
+fn plain_reason(reason: &str) -> String {
+    let mut out = String::with_capacity(reason.len());
+    let mut rest = reason;
+    // Names of the wire's types are in CamelCase after one of serde's kind words.
+    const KINDS: [(&str, &str); 6] = [
+        ("untagged enum ", "one of the forms the API's schema gives for it"),
+        ("struct variant ", "an object"),
+        ("tuple variant ", "an array"),
+        ("newtype struct ", "a value"),
+        ("struct ", "an object"),
+        ("enum ", "one of the names the API's schema lists"),
+    ];
+    'scan: while !rest.is_empty() {
+        for (kind, plain) in KINDS {
+            if let Some(after) = rest.strip_prefix(kind) {
+                let name_len =
+                    after.find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).unwrap_or(after.len());
+                if after.starts_with(|c: char| c.is_ascii_uppercase()) {
+                    out.push_str(plain);
+                    rest = &after[name_len..];
+                    // "with 6 elements" describes the positional form, which is refused anyway.
+                    if let Some(r) = rest.strip_prefix(" with ") {
+                        let end = r.find(" element").map(|i| i + " element".len()).unwrap_or(0);
+                        let r = &r[end..];
+                        rest = r.strip_prefix('s').unwrap_or(r);
+                    }
+                    continue 'scan;
+                }
+            }
+        }
+        let c = rest.chars().next().expect("not empty");
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    // Number types.
+    let words: Vec<String> = out
+        .split(' ')
+        .map(|w| {
+            let (core, tail) = w.split_at(w.find([',', ';', ')']).unwrap_or(w.len()));
+            let plain = match core {
+                "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number, 0 or more",
+                "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number",
+                "f32" | "f64" => "a number",
+                _ => return w.to_string(),
+            };
+            format!("{plain}{tail}")
+        })
+        .collect();
+    words.join(" ")
+}
+
+/// Where the parsed request has an object but the body gave an array (serde takes a struct's
+/// fields by position from an array): the path of the first such place. Positional bodies are
+/// refused, since their meaning changes whenever a field is added.
+fn positional(body: &Value, parsed: &Value, path: &str) -> Option<String> {
+    match (body, parsed) {
+        (Value::Array(_), Value::Object(_)) => Some(path.to_string()),
+        (Value::Object(b), Value::Object(p)) => b.iter().find_map(|(k, bv)| {
+            let sub = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            p.get(k).and_then(|pv| positional(bv, pv, &sub))
+        }),
+        (Value::Array(b), Value::Array(p)) => {
+            b.iter().zip(p).enumerate().find_map(|(i, (bv, pv))| positional(bv, pv, &format!("{path}[{i}]")))
+        }
+        _ => None,
+    }
+}
+
+/// Parses a request body, naming the path of a field of the wrong shape. The body must be a
+/// JSON object whose objects are objects (no positional arrays); a missing field is named in
+/// the path; the reasons name JSON shapes, not Rust types.
+pub fn parse_body<T: serde::de::DeserializeOwned + Serialize>(body: &[u8]) -> Result<T, RequestError> {
     let classify = |path: String, inner: serde_json::Error| {
         // serde's message ends with " at line L column C": the path and the fields say where.
         let msg = inner.to_string();
         let reason = msg.rsplit_once(" at line ").map_or(msg.as_str(), |x| x.0).to_string();
+        let reason = clip(&plain_reason(&reason), 400);
         match inner.classify() {
             serde_json::error::Category::Data => {
-                RequestError::Invalid(err(if path == "." { String::new() } else { path }, reason))
+                let mut path = if path == "." { String::new() } else { path };
+                // "missing field `motors`" at `flight` is the field `flight.motors`.
+                if let Some(name) = reason.strip_prefix("missing field `").and_then(|r| r.split('`').next()) {
+                    path = if path.is_empty() { name.to_string() } else { format!("{path}.{name}") };
+                }
+                RequestError::Invalid(err(clip(&path, 200), reason))
             }
             _ => RequestError::Malformed { line: inner.line(), column: inner.column(), reason },
         }
     };
     // Syntax first, so that a body that is not JSON at all is a 400 whatever its first values.
-    serde_json::from_slice::<serde::de::IgnoredAny>(body).map_err(|e| classify(String::new(), e))?;
+    let doc: Value = serde_json::from_slice(body).map_err(|e| classify(String::new(), e))?;
+    if !doc.is_object() {
+        return Err(RequestError::Invalid(err("", "the body must be a JSON object")));
+    }
     let mut de = serde_json::Deserializer::from_slice(body);
     let value = serde_path_to_error::deserialize::<_, T>(&mut de).map_err(|e| {
         let path = e.path().to_string();
         classify(path, e.into_inner())
     })?;
     de.end().map_err(|e| classify(String::new(), e))?;
+    let parsed = serde_json::to_value(&value).expect("a parsed request serializes");
+    if let Some(path) = positional(&doc, &parsed, "") {
+        return Err(RequestError::Invalid(err(path, "must be a JSON object (fields by name), not an array")));
+    }
     Ok(value)
+}
+
+/// Deserializes a map whose keys must be unique (JSON allows a key twice; serde would keep the
+/// last silently): a duplicate override or dispersion pointer is an error.
+pub fn unique_keys<'de, D, V>(d: D) -> Result<BTreeMap<String, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(core::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut core::fmt::Formatter) -> core::fmt::Result {
+            f.write_str("an object of JSON Pointers")
+        }
+        fn visit_map<M: MapAccess<'de>>(self, mut m: M) -> Result<Self::Value, M::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(k) = m.next_key::<String>()? {
+                let v = m.next_value::<V>()?;
+                if out.insert(k.clone(), v).is_some() {
+                    return Err(serde::de::Error::custom(format!("the pointer {} is given twice", clip(&k, 100))));
+                }
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique(core::marker::PhantomData))
 }
 
 /// The service's limits on one flight; a flight asking for more is held to them.
@@ -116,8 +247,12 @@ impl Default for FlightOutput {
 
 impl FlightOutput {
     fn check(&self, path: &str) -> Result<(), FieldError> {
-        if !(self.rows_every_s >= 0.0 && self.rows_every_s.is_finite()) {
-            return Err(err(format!("{path}.rows_every_s"), "must be a finite number of seconds, 0 for none"));
+        let dt = self.rows_every_s;
+        if !(dt == 0.0 || (dt >= hpr_engine::sim::MIN_ROW_INTERVAL_S && dt.is_finite())) {
+            return Err(err(
+                format!("{path}.rows_every_s"),
+                "must be 0 (no rows) or a finite number of seconds, at least 1e-6",
+            ));
         }
         self.mask(path)?;
         if self.units != Units::Si && self.format != Format::Svg {
@@ -160,7 +295,7 @@ pub struct FlightRequest {
     pub example: Option<String>,
     /// Values to set in the flight, by JSON Pointer (RFC 6901), e.g.
     /// `{"/launch/inclination_deg": 85}`.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty", deserialize_with = "unique_keys")]
     #[schema(value_type = Object)]
     pub overrides: BTreeMap<String, Value>,
     /// What the stream carries.
@@ -225,7 +360,8 @@ pub fn resolve_flight(
             err(
                 "example",
                 format!(
-                    "no example named {name:?}; the examples are {}",
+                    "no example named \"{}\"; the examples are {}",
+                    clip(name, 64),
                     examples::names().collect::<Vec<_>>().join(", ")
                 ),
             )
@@ -238,7 +374,8 @@ pub fn resolve_flight(
     }
     let mut doc = serde_json::to_value(&base).expect("a flight serializes");
     for (pointer, value) in overrides {
-        set_pointer(&mut doc, pointer, value.clone()).map_err(|reason| err(format!("overrides.{pointer}"), reason))?;
+        set_pointer(&mut doc, pointer, value.clone())
+            .map_err(|reason| err(format!("overrides.{}", clip(pointer, 100)), reason))?;
     }
     flight_from_value(doc)
 }
@@ -247,7 +384,8 @@ pub fn resolve_flight(
 pub fn flight_from_value(doc: Value) -> Result<Flight, FieldError> {
     serde_path_to_error::deserialize::<_, Flight>(doc).map_err(|e| {
         let path = e.path().to_string();
-        err(if path == "." { "flight".to_string() } else { format!("flight.{path}") }, e.into_inner().to_string())
+        let reason = clip(&plain_reason(&e.into_inner().to_string()), 400);
+        err(if path == "." { "flight".to_string() } else { format!("flight.{path}") }, reason)
     })
 }
 

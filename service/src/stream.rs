@@ -15,7 +15,7 @@ use crate::output::{EventHead, FlightWriter, Row, Summary};
 /// the flight.
 struct Lines<'w, F: FnMut(Vec<u8>) -> Result<(), String>> {
     writer: &'w mut dyn FlightWriter,
-    cancel: &'w dyn Fn() -> bool,
+    cancel: &'w dyn Fn() -> Option<String>,
     sink: F,
     site_h_m: f64,
     dry_cg: Vec3<Body>,
@@ -36,10 +36,9 @@ impl<F: FnMut(Vec<u8>) -> Result<(), String>> Lines<'_, F> {
 
 impl<F: FnMut(Vec<u8>) -> Result<(), String>> Lines<'_, F> {
     fn watch(&self) -> Result<(), RecorderStop> {
-        if (self.cancel)() {
-            Err(RecorderStop { reason: "the flight was cancelled".into() })
-        } else {
-            Ok(())
+        match (self.cancel)() {
+            Some(reason) => Err(RecorderStop { reason }),
+            None => Ok(()),
         }
     }
 }
@@ -66,14 +65,14 @@ impl<F: FnMut(Vec<u8>) -> Result<(), String>> Recorder for Lines<'_, F> {
 
 /// Flies `sim` (rows every `rows_every_s`, none for None, at most `max_rows`), writing its
 /// events and rows through `writer` to `sink` as they come, then the summary, or on failure
-/// (`cancel` saying so at a step, a row or an event, or the sink refusing) an error. Returns
-/// the summary.
+/// (`cancel` giving a reason at a step, a row or an event, or the sink refusing) an error
+/// that carries the reason. Returns the summary.
 pub fn fly<F: FnMut(Vec<u8>) -> Result<(), String>>(
     sim: &Simulation,
     rows_every_s: Option<f64>,
     max_rows: u64,
     writer: &mut dyn FlightWriter,
-    cancel: &dyn Fn() -> bool,
+    cancel: &dyn Fn() -> Option<String>,
     sink: F,
 ) -> Result<Summary, SimError> {
     let mut sim = sim.clone();
@@ -109,7 +108,7 @@ pub fn fly_to<W: Write>(
     writer: &mut dyn FlightWriter,
     out: &mut W,
 ) -> Result<Summary, SimError> {
-    fly(sim, rows_every_s, max_rows, writer, &|| false, |chunk| {
+    fly(sim, rows_every_s, max_rows, writer, &|| None, |chunk| {
         out.write_all(&chunk).map_err(|e| format!("output: {e}"))
     })
 }

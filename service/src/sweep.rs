@@ -138,7 +138,7 @@ pub struct SweepRequest {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub example: Option<String>,
     /// Values to set in the flight before the sweep, by JSON Pointer.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty", deserialize_with = "crate::request::unique_keys")]
     #[schema(value_type = Object)]
     pub overrides: BTreeMap<String, Value>,
     /// How many runs.
@@ -148,7 +148,7 @@ pub struct SweepRequest {
     /// What to perturb: a JSON Pointer into the flight (`/rocket/components/4/mass_kg`), or
     /// `launch.inclination_deg`, `launch.heading_deg`, `wind.east_m_s`, `wind.north_m_s` (the
     /// wind ones apply to the wind at every height, constant or table).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::request::unique_keys")]
     pub dispersion: BTreeMap<String, Perturbation>,
     /// What the stream carries.
     #[serde(default)]

@@ -130,6 +130,10 @@ pub struct FreeStart {
     pub omega: Vec3<Body>,
 }
 
+/// The shortest row interval, s: the rows' clock advances by additions of it, which a much
+/// smaller interval would not move (1 + 1e-20 = 1), and a microsecond is finer than any sensor.
+pub const MIN_ROW_INTERVAL_S: f64 = 1e-6;
+
 /// Integration settings (spec: Integration settings).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlightSettings {
@@ -291,8 +295,8 @@ impl Simulation {
             return bad("settings.max_steps", "must be at least 1");
         }
         if let Some(dt) = s.rows_every_s {
-            if !(dt > 0.0 && dt.is_finite()) {
-                return bad("settings.rows_every_s", "must be positive and finite");
+            if !(dt >= MIN_ROW_INTERVAL_S && dt.is_finite()) {
+                return bad("settings.rows_every_s", "must be finite and at least 1e-6 s");
             }
         }
         match s.method {

@@ -25,6 +25,21 @@ pub enum ErrorCode {
     Busy,
     /// 503: the server is shutting down.
     ShuttingDown,
+    /// 415: the body is not declared as JSON.
+    UnsupportedMediaType,
+    /// 408: the request's body did not arrive within `HPR_BODY_TIMEOUT_S`.
+    RequestTimeout,
+    /// 422: the request would cost more than the server's budget (`path` names what to lower).
+    OverBudget,
+    /// 401: an API key is required and none, or an unknown one, was given.
+    Unauthorized,
+    /// 429: this key's request rate is over its limit; retry after `Retry-After` seconds.
+    RateLimited,
+    /// 429: this key's quota for the period is used up, or it has as many streams open as it
+    /// may; retry after `Retry-After` seconds.
+    QuotaExceeded,
+    /// 500: a bug in the server (a contained panic); the request id is in the logs.
+    Internal,
 }
 
 impl ErrorCode {
@@ -38,6 +53,13 @@ impl ErrorCode {
             ErrorCode::MethodNotAllowed => "method_not_allowed",
             ErrorCode::Busy => "busy",
             ErrorCode::ShuttingDown => "shutting_down",
+            ErrorCode::UnsupportedMediaType => "unsupported_media_type",
+            ErrorCode::RequestTimeout => "request_timeout",
+            ErrorCode::OverBudget => "over_budget",
+            ErrorCode::Unauthorized => "unauthorized",
+            ErrorCode::RateLimited => "rate_limited",
+            ErrorCode::QuotaExceeded => "quota_exceeded",
+            ErrorCode::Internal => "internal",
         }
     }
 }
@@ -72,14 +94,35 @@ pub struct ApiError {
     pub retry_after_s: Option<u64>,
 }
 
+/// The most characters of a reason an error carries: the reasons are short, and what a client
+/// sent (a field name, an example's name) comes back cut to this.
+pub const MAX_REASON_CHARS: usize = 500;
+/// The most characters of a path an error carries.
+pub const MAX_PATH_CHARS: usize = 200;
+
 impl ApiError {
-    /// A new error.
+    /// A new error; its reason and path are cut to `MAX_REASON_CHARS` and `MAX_PATH_CHARS`.
     pub fn new(status: StatusCode, code: ErrorCode, path: Option<String>, reason: impl Into<String>) -> Self {
-        Self {
-            status,
-            body: ErrorBody { error: ErrorDetail { code, path, reason: reason.into() } },
-            retry_after_s: None,
-        }
+        let reason = crate::request::clip(&reason.into(), MAX_REASON_CHARS);
+        let path = path.map(|p| crate::request::clip(&p, MAX_PATH_CHARS));
+        Self { status, body: ErrorBody { error: ErrorDetail { code, path, reason } }, retry_after_s: None }
+    }
+
+    /// 500, for a contained panic.
+    pub fn internal() -> Self {
+        Self::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            ErrorCode::Internal,
+            None,
+            "the server failed on this request (a bug, logged with the request id)",
+        )
+    }
+
+    /// 429 with a Retry-After.
+    pub fn limited(code: ErrorCode, reason: impl Into<String>, retry_after_s: u64) -> Self {
+        let mut e = Self::new(StatusCode::TOO_MANY_REQUESTS, code, None, reason);
+        e.retry_after_s = Some(retry_after_s.max(1));
+        e
     }
 
     /// 503 Busy with a Retry-After.

@@ -71,6 +71,27 @@ pub struct Flight {
     pub settings: SettingsSpec,
 }
 
+/// The most components of an airframe: a checked flight's every derivative visits each one,
+/// so their number bounds a flight's cost. Real designs have tens (the largest OpenRocket
+/// example here has 27).
+pub const MAX_COMPONENTS: usize = 256;
+/// The most fins in one fin set (the reference designs have 1 to 8): the set's mass
+/// properties and normal force are computed fin by fin.
+pub const MAX_FIN_COUNT: u32 = 64;
+/// The most points of a free-form fin's outline.
+pub const MAX_FREE_FORM_POINTS: usize = 1000;
+/// The most motors of a flight (clusters and stages of real rockets have a handful).
+pub const MAX_MOTORS: usize = 16;
+/// The most parachutes of a flight.
+pub const MAX_PARACHUTES: usize = 16;
+
+fn at_most(path: &str, n: usize, max: usize) -> Result<(), FieldError> {
+    if n > max {
+        return Err(err(path, format!("{n} items: at most {max}")));
+    }
+    Ok(())
+}
+
 fn positive(path: &str, v: f64) -> Result<f64, FieldError> {
     if v > 0.0 && v.is_finite() {
         Ok(v)
@@ -110,6 +131,10 @@ impl Flight {
     /// `build`, with `default_tolerance` where the settings give no tolerance (a sweep's runs
     /// use `SWEEP_TOLERANCE`).
     pub fn build_with_tolerance(&self, default_tolerance: f64) -> Result<Simulation, FieldError> {
+        // Counts first: every check after them costs in proportion.
+        at_most("rocket.components", self.rocket.components.len(), MAX_COMPONENTS)?;
+        at_most("motors", self.motors.len(), MAX_MOTORS)?;
+        at_most("parachutes", self.parachutes.len(), MAX_PARACHUTES)?;
         let (airframe, aero) = self.rocket.build()?;
         let motors = self
             .motors

@@ -216,6 +216,15 @@ impl MotorSpec {
             ThrustSpec::Parametric { total_impulse_ns, burn_time_s, start_over_average } => {
                 positive(&p("thrust.parametric.total_impulse_ns"), *total_impulse_ns)?;
                 positive(&p("thrust.parametric.burn_time_s"), *burn_time_s)?;
+                // The curve's first knot is at 5% of the burn; knots must be a resolvable
+                // interval apart (motor::MIN_KNOT_SPACING_S).
+                let shortest = 20.0 * hpr_engine::motor::MIN_KNOT_SPACING_S;
+                if *burn_time_s < shortest {
+                    return Err(err(
+                        p("thrust.parametric.burn_time_s"),
+                        format!("must be at least {shortest} s: the curve's knots would be closer than the integrator resolves"),
+                    ));
+                }
                 if !(*start_over_average > 0.0 && *start_over_average < 2.0) {
                     return Err(err(p("thrust.parametric.start_over_average"), "must be between 0 and 2"));
                 }

@@ -276,7 +276,8 @@ macro_rules! fin_set_spec {
         pub struct $name {
             /// Station of the root chord's leading edge, m.
             pub station_m: f64,
-            /// Number of fins.
+            /// Number of fins, 1 to 64.
+            #[schema(minimum = 1, maximum = 64)]
             pub count: u32,
             $($(#[$fdoc])* pub $field: $ty,)*
             /// Thickness, m.
@@ -349,7 +350,8 @@ fin_set_spec! {
 pub struct TubeFinSetSpec {
     /// Station of the tubes' forward ends, m.
     pub station_m: f64,
-    /// Number of tubes.
+    /// Number of tubes, 1 to 64.
+    #[schema(minimum = 1, maximum = 64)]
     pub count: u32,
     /// Length of each tube, m.
     pub length_m: f64,
@@ -619,6 +621,14 @@ fn surface(finish: &FinishSpec, cd_override: Option<f64>) -> rocket::Surface {
     rocket::Surface { roughness_m: finish.roughness_m(), cd_override }
 }
 
+/// A fin or tube count, bounded: the set's mass properties and loads are computed fin by fin.
+fn fin_count(path: &str, count: u32) -> Result<u32, FieldError> {
+    if !(1..=super::MAX_FIN_COUNT).contains(&count) {
+        return Err(err(format!("{path}.count"), format!("must be from 1 to {}", super::MAX_FIN_COUNT)));
+    }
+    Ok(count)
+}
+
 /// The engine's fin set from the wire's shared fields and a planform.
 #[allow(clippy::too_many_arguments)]
 fn fin_set(
@@ -636,7 +646,7 @@ fn fin_set(
     mass: &PartMassSpec,
 ) -> Result<rocket::FinSet, FieldError> {
     Ok(rocket::FinSet {
-        count,
+        count: fin_count(path, count)?,
         planform,
         thickness_m,
         cant_rad: finite(&format!("{path}.cant_deg"), cant_deg)?.to_radians(),
@@ -729,7 +739,10 @@ impl ComponentSpec {
                 &c.mass,
             )?),
             ComponentSpec::FreeFormFinSet(c) => C::FinSet(fin_set(
-                path,
+                {
+                    super::at_most(&format!("{path}.points_m"), c.points_m.len(), super::MAX_FREE_FORM_POINTS)?;
+                    path
+                },
                 c.count,
                 rocket::FinPlanform::FreeForm { points_m: c.points_m.clone() },
                 c.thickness_m,
@@ -743,7 +756,7 @@ impl ComponentSpec {
                 &c.mass,
             )?),
             ComponentSpec::TubeFinSet(c) => C::TubeFinSet(rocket::TubeFinSet {
-                count: c.count,
+                count: fin_count(path, c.count)?,
                 length_m: c.length_m,
                 outer_radius_m: c.outer_radius_m,
                 inner_radius_m: c.inner_radius_m,
