@@ -1425,6 +1425,22 @@ components:
         thrust:
           $ref: '#/components/schemas/ThrustSpec'
           description: The thrust curve.
+        thrust_factor:
+          type: number
+          format: double
+          description: |-
+            A multiplier on the thrust at every point of the curve, after `total_impulse_ns`
+            (default 1): the impulse scales with it, thrust-scaled as above. A sweep disperses a real
+            curve's impulse coherently by dispersing this one factor.
+        total_impulse_ns:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            Scales the curve's thrust so that its total impulse is this, N·s (default: the curve's
+            own). Thrust-scaled: the burn time and the propellant stay, so the effective exhaust
+            velocity changes with it.
       additionalProperties: false
     NormalForceSpec:
       oneOf:
@@ -1499,14 +1515,28 @@ components:
       additionalProperties: false
     NormalSpec:
       type: object
-      description: A normal distribution.
+      description: |-
+        A normal distribution, truncated to [min, max] when either is given (drawn by inverting
+        the truncated CDF, so that no impossible value is ever drawn and no draw is thrown away).
       required:
       - std
       properties:
+        max:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The largest draw (default none).
         mean:
           type: number
           format: double
           description: Mean (default 0).
+        min:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The smallest draw (default none).
         std:
           type: number
           format: double
@@ -2828,4 +2858,28 @@ components:
                   type: number
                   format: double
                 description: Towards north, m/s.
+      - type: object
+        description: |-
+          The same at every height, as a forecast gives it: a speed and the direction it blows
+          from, degrees clockwise from north (270: a west wind, blowing towards the east).
+        required:
+        - from
+        properties:
+          from:
+            type: object
+            description: |-
+              The same at every height, as a forecast gives it: a speed and the direction it blows
+              from, degrees clockwise from north (270: a west wind, blowing towards the east).
+            required:
+            - speed_m_s
+            - from_deg
+            properties:
+              from_deg:
+                type: number
+                format: double
+                description: Where it blows from, degrees clockwise from north.
+              speed_m_s:
+                type: number
+                format: double
+                description: Speed, m/s, >= 0.
       description: 'The wind (where it blows to: east and north components).'

@@ -59,7 +59,8 @@ impl Default for SweepOutput {
     }
 }
 
-/// A normal distribution.
+/// A normal distribution, truncated to [min, max] when either is given (drawn by inverting
+/// the truncated CDF, so that no impossible value is ever drawn and no draw is thrown away).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NormalSpec {
@@ -68,6 +69,12 @@ pub struct NormalSpec {
     pub mean: f64,
     /// Standard deviation, >= 0.
     pub std: f64,
+    /// The smallest draw (default none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// The largest draw (default none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
 }
 
 /// A uniform distribution on [low, high].
@@ -166,9 +173,30 @@ pub struct SweepLimits {
 
 #[derive(Clone, Debug)]
 enum Dist {
-    Normal { mean: f64, std: f64 },
-    Uniform { low: f64, high: f64 },
-    Triangular { low: f64, mode: f64, high: f64 },
+    Normal {
+        mean: f64,
+        std: f64,
+    },
+    /// A normal truncated to [lo, hi] (standardized: α, β), with Φ(α) and Φ(β) of its mirror
+    /// image when `mirror` (both bounds above the mean: the lower tail keeps the precision).
+    TruncNormal {
+        mean: f64,
+        std: f64,
+        alpha: f64,
+        beta: f64,
+        p_alpha: f64,
+        p_beta: f64,
+        mirror: bool,
+    },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Triangular {
+        low: f64,
+        mode: f64,
+        high: f64,
+    },
     Choices(Vec<f64>),
 }
 
@@ -177,6 +205,13 @@ enum Target {
     Pointer(String),
     WindEast,
     WindNorth,
+    /// One factor on the whole wind, constant or profile, its nominal value 1.
+    WindFactor,
+    /// One turn of the whole wind, degrees clockwise, its nominal value 0.
+    WindTurn,
+    /// The rail's tilt from vertical in the plane of its heading, degrees; through vertical it
+    /// leans the other way.
+    Tilt,
 }
 
 #[derive(Clone, Debug)]
@@ -221,7 +256,30 @@ impl Perturbation {
             if std < 0.0 {
                 return Err(err(format!("{path}.normal.std"), "must be >= 0"));
             }
-            return Ok(Dist::Normal { mean: finite(&format!("{path}.normal.mean"), n.mean)?, std });
+            let mean = finite(&format!("{path}.normal.mean"), n.mean)?;
+            if n.min.is_none() && n.max.is_none() {
+                return Ok(Dist::Normal { mean, std });
+            }
+            let lo = n.min.map(|v| finite(&format!("{path}.normal.min"), v)).transpose()?.unwrap_or(f64::NEG_INFINITY);
+            let hi = n.max.map(|v| finite(&format!("{path}.normal.max"), v)).transpose()?.unwrap_or(f64::INFINITY);
+            if !(lo < hi) {
+                return Err(err(format!("{path}.normal.max"), "must be above min"));
+            }
+            if std == 0.0 {
+                if !(lo..=hi).contains(&mean) {
+                    return Err(err(format!("{path}.normal.mean"), "with std 0, must be within [min, max]"));
+                }
+                return Ok(Dist::Normal { mean, std });
+            }
+            let (alpha, beta) = ((lo - mean) / std, (hi - mean) / std);
+            let mirror = alpha > 0.0;
+            let (a, b) = if mirror { (-beta, -alpha) } else { (alpha, beta) };
+            let (p_alpha, p_beta) = (phi(a), phi(b));
+            // Below this the interval is in so far a tail that its draws would be rounding.
+            if !(p_beta - p_alpha > 1e-12 * p_beta) || p_beta == 0.0 {
+                return Err(err(format!("{path}.normal"), "[min, max] holds almost none of this normal's probability"));
+            }
+            return Ok(Dist::TruncNormal { mean, std, alpha: a, beta: b, p_alpha, p_beta, mirror });
         }
         if let Some(u) = &self.uniform {
             let (low, high) =
@@ -269,7 +327,7 @@ impl SweepRequest {
         }
         let flight = resolve_flight(self.flight.as_ref(), self.example.as_deref(), &self.overrides)?;
         let base = build_flight_with_tolerance(&flight, &limits.flight, SWEEP_TOLERANCE)?;
-        let base_doc = serde_json::to_value(&flight).expect("a flight serializes");
+        let mut base_doc = serde_json::to_value(&flight).expect("a flight serializes");
         let mut params = Vec::new();
         for (key, p) in &self.dispersion {
             let path = format!("dispersion.{key}");
@@ -278,15 +336,27 @@ impl SweepRequest {
                 "launch.heading_deg" => Target::Pointer("/launch/heading_deg".into()),
                 "wind.east_m_s" => Target::WindEast,
                 "wind.north_m_s" => Target::WindNorth,
+                "wind.factor" => Target::WindFactor,
+                "wind.turn_deg" => Target::WindTurn,
+                "launch.tilt_deg" => Target::Tilt,
+                "wind.speed_m_s" | "wind.from_deg" => {
+                    if base_doc.pointer("/environment/wind/from").is_none() {
+                        return Err(err(path, "needs the flight's wind given as `from` (a speed and a direction)"));
+                    }
+                    Target::Pointer(format!("/environment/wind/from/{}", &key["wind.".len()..]))
+                }
                 k if k.starts_with('/') => Target::Pointer(k.to_string()),
                 _ => {
                     return Err(err(
                         path,
-                        "must be a JSON Pointer into the flight (/...) or one of launch.inclination_deg, launch.heading_deg, wind.east_m_s, wind.north_m_s",
+                        "must be a JSON Pointer into the flight (/...) or one of launch.inclination_deg, launch.heading_deg, launch.tilt_deg, wind.east_m_s, wind.north_m_s, wind.speed_m_s, wind.from_deg, wind.factor, wind.turn_deg",
                     ))
                 }
             };
             if let Target::Pointer(ptr) = &target {
+                if base_doc.pointer(ptr).is_none() {
+                    with_default_factor(&mut base_doc, &flight, ptr).map_err(|reason| err(&path, reason))?;
+                }
                 if !base_doc.pointer(ptr).is_some_and(Value::is_number) {
                     return Err(err(path, "there is no number at this path in the flight"));
                 }
@@ -304,6 +374,25 @@ impl SweepRequest {
             units: self.output.units,
             limits: limits.flight,
         })
+    }
+}
+
+/// A factor the flight leaves at its default (`drag_factor`, `thrust_factor`, ... are not
+/// serialized at 1) is written into the document as 1, so that a dispersion can scale it; the
+/// document must still read back as the same flight, which proves the default and the name.
+fn with_default_factor(doc: &mut Value, flight: &Flight, ptr: &str) -> Result<(), String> {
+    let (parent, key) = ptr.rsplit_once('/').expect("a pointer starts with /");
+    if !key.ends_with("factor") || !doc.pointer(parent).is_some_and(Value::is_object) {
+        return Err("there is no number at this path in the flight".into());
+    }
+    let mut probe = doc.clone();
+    probe.pointer_mut(parent).and_then(Value::as_object_mut).expect("an object").insert(key.into(), Value::from(1.0));
+    match flight_from_value(probe.clone()) {
+        Ok(f) if f == *flight => {
+            *doc = probe;
+            Ok(())
+        }
+        _ => Err("there is no factor of that name here (or its default is not 1)".into()),
     }
 }
 
@@ -333,6 +422,29 @@ impl Dist {
                 let u2 = unit(rng);
                 mean + std * (-2.0 * u1.ln()).sqrt() * (2.0 * core::f64::consts::PI * u2).cos()
             }
+            Dist::TruncNormal { mean, std, alpha, beta, p_alpha, p_beta, mirror } => {
+                // The inverse of the truncated CDF, (Φ(x) − Φ(α)) / (Φ(β) − Φ(α)) = u, by
+                // bisection on Φ (monotone, so it cannot fail): one word a draw, as the other
+                // distributions, and exact to the last bits of x (Johnson, Kotz and Balakrishnan
+                // 1994, "Continuous Univariate Distributions" vol. 1, §10.1, for the truncated
+                // normal; the mirror keeps both bounds in the lower tail, where Φ is accurate).
+                let u = unit(rng);
+                let target = p_alpha + u * (p_beta - p_alpha);
+                let (mut lo, mut hi) = (alpha.max(-40.0), beta.min(40.0));
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if mid <= lo || mid >= hi {
+                        break;
+                    }
+                    if phi(mid) < target {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let z = 0.5 * (lo + hi);
+                mean + std * if *mirror { -z } else { z }
+            }
             Dist::Uniform { low, high } => low + (high - low) * unit(rng),
             Dist::Triangular { low, mode, high } => {
                 // Inverse of the triangular CDF (Kotz and van Dorp 2004, "Beyond Beta", eq. 1.4).
@@ -356,6 +468,12 @@ impl Dist {
             }
         }
     }
+}
+
+/// The standard normal CDF, Φ(x) = erfc(−x/√2)/2 (Abramowitz and Stegun 1964, 26.2.29), with
+/// musl's erfc (libm), accurate in both tails.
+fn phi(x: f64) -> f64 {
+    0.5 * libm::erfc(-x * core::f64::consts::FRAC_1_SQRT_2)
 }
 
 fn scaled(x: f64, d: f64, scale: Scale) -> f64 {
@@ -418,6 +536,60 @@ fn set_wind(doc: &mut Value, east: bool, d: f64, scale: Scale) {
     }
 }
 
+/// Scales the whole wind by `factor` and turns it clockwise by `turn_deg`: a constant's and
+/// every table row's (east, north), or a `from` wind's speed and bearing. A bearing β turned by
+/// δ: (s sin β, s cos β) → (e cos δ + n sin δ, n cos δ − e sin δ).
+fn transform_wind(doc: &mut Value, factor: f64, turn_deg: f64) {
+    let Some(Value::Object(wind)) = doc.pointer_mut("/environment/wind") else { return };
+    let Some((kind, body)) = wind.iter_mut().next() else { return };
+    if kind == "from" {
+        if let Some(v) = body.get_mut("speed_m_s") {
+            *v = Value::from(v.as_f64().unwrap_or(0.0) * factor);
+        }
+        if let Some(v) = body.get_mut("from_deg") {
+            *v = Value::from(v.as_f64().unwrap_or(0.0) + turn_deg);
+        }
+        return;
+    }
+    let (sd, cd) = turn_deg.to_radians().sin_cos();
+    let turn = |e: f64, n: f64| (factor * (e * cd + n * sd), factor * (n * cd - e * sd));
+    let as_list = |v: Option<&Value>| -> Vec<f64> {
+        match v {
+            Some(Value::Array(xs)) => xs.iter().map(|x| x.as_f64().unwrap_or(0.0)).collect(),
+            Some(x) => vec![x.as_f64().unwrap_or(0.0)],
+            None => Vec::new(),
+        }
+    };
+    let (east, north) = (as_list(body.get("east_m_s")), as_list(body.get("north_m_s")));
+    let turned: Vec<(f64, f64)> = east.iter().zip(&north).map(|(e, n)| turn(*e, *n)).collect();
+    let scalar = !body.get("east_m_s").is_some_and(Value::is_array);
+    let put = |xs: Vec<f64>| if scalar { Value::from(xs[0]) } else { Value::from(xs) };
+    if !turned.is_empty() {
+        body["east_m_s"] = put(turned.iter().map(|p| p.0).collect());
+        body["north_m_s"] = put(turned.iter().map(|p| p.1).collect());
+    }
+}
+
+/// Sets the rail's tilt from vertical, degrees, in the vertical plane of its heading: a
+/// negative tilt leans it the other way (the heading turns by 180°), so a draw through
+/// vertical is a rail leaning a little the other way, not an impossible inclination. A tilt of
+/// 90° or more is a rail at or below the horizon, which the flight's own check refuses.
+fn set_tilt(doc: &mut Value, tilt_deg: f64) {
+    if let Some(v) = doc.pointer_mut("/launch/inclination_deg") {
+        *v = Value::from(90.0 - tilt_deg.abs());
+    }
+    if tilt_deg < 0.0 {
+        match doc.pointer_mut("/launch/heading_deg") {
+            Some(h) => *h = Value::from((h.as_f64().unwrap_or(0.0) + 180.0).rem_euclid(360.0)),
+            None => {
+                if let Some(Value::Object(l)) = doc.pointer_mut("/launch") {
+                    l.insert("heading_deg".into(), Value::from(180.0));
+                }
+            }
+        }
+    }
+}
+
 impl SweepPlan {
     /// The format the request asked for.
     pub fn format(&self) -> Format {
@@ -473,6 +645,22 @@ impl SweepPlan {
                 Target::WindEast | Target::WindNorth => {
                     set_wind(&mut doc, matches!(p.target, Target::WindEast), d, p.scale);
                     sampled.insert(p.key.clone(), d);
+                }
+                Target::WindFactor => {
+                    let f = scaled(1.0, d, p.scale);
+                    transform_wind(&mut doc, f, 0.0);
+                    sampled.insert(p.key.clone(), f);
+                }
+                Target::WindTurn => {
+                    let t = scaled(0.0, d, p.scale);
+                    transform_wind(&mut doc, 1.0, t);
+                    sampled.insert(p.key.clone(), t);
+                }
+                Target::Tilt => {
+                    let incl = doc.pointer("/launch/inclination_deg").and_then(Value::as_f64).unwrap_or(90.0);
+                    let tilt = scaled(90.0 - incl, d, p.scale);
+                    set_tilt(&mut doc, tilt);
+                    sampled.insert(p.key.clone(), tilt);
                 }
             }
         }
@@ -774,6 +962,56 @@ mod tests {
         let s = stats(&xs);
         assert!(s.mean.unwrap().abs() < 0.03, "mean {}", s.mean.unwrap());
         assert!((s.std.unwrap().powi(2) - 1.0).abs() < 0.04, "variance {}", s.std.unwrap().powi(2));
+    }
+
+    /// Truncated normal draws stay in their bounds and have the truncated normal's mean and
+    /// variance (Johnson, Kotz and Balakrishnan 1994, §10.1: mean (φ(α) − φ(β))/Z, variance
+    /// 1 + (αφ(α) − βφ(β))/Z − mean², Z = Φ(β) − Φ(α)), within 4 standard errors over 20,000
+    /// draws: on [−1, 2], and on [1.5, ∞) (the mirrored upper tail).
+    #[test]
+    fn analytic_truncated_normal_moments() {
+        let pdf = |x: f64| (-0.5 * x * x).exp() / (2.0 * core::f64::consts::PI).sqrt();
+        for (lo, hi) in [(-1.0, 2.0), (1.5, f64::INFINITY)] {
+            let spec = Perturbation {
+                normal: Some(NormalSpec { mean: 0.0, std: 1.0, min: Some(lo), max: hi.is_finite().then_some(hi) }),
+                uniform: None,
+                triangular: None,
+                choices: None,
+                scale: Scale::Absolute,
+            };
+            let d = spec.dist("x").unwrap();
+            let xs: Vec<f64> = (0..20_000).map(|i| d.draw(&mut run_rng(9, i))).collect();
+            assert!(xs.iter().all(|x| (lo..=hi).contains(x)));
+            let z = phi(hi) - phi(lo);
+            let (pa, pb) = (pdf(lo), if hi.is_finite() { pdf(hi) } else { 0.0 });
+            let mean = (pa - pb) / z;
+            let bphi = if hi.is_finite() { hi * pb } else { 0.0 };
+            let var = 1.0 + (lo * pa - bphi) / z - mean * mean;
+            let s = stats(&xs);
+            let se = (var / 20_000.0).sqrt();
+            assert!((s.mean.unwrap() - mean).abs() < 4.0 * se, "[{lo}, {hi}]: mean {} against {mean}", s.mean.unwrap());
+            let v = s.std.unwrap().powi(2);
+            assert!((v / var - 1.0).abs() < 0.05, "[{lo}, {hi}]: variance {v} against {var}");
+        }
+    }
+
+    /// A wind turned 90° clockwise: blowing east (3, 0) turns to blowing south (0, −3); a
+    /// factor scales both components; a `from` wind's speed and bearing move instead; a wind
+    /// from 270° blows towards the east.
+    #[test]
+    fn analytic_wind_turn_and_factor() {
+        let mut doc = serde_json::json!({"environment": {"wind": {"constant": {"east_m_s": 3.0, "north_m_s": 0.0}}}});
+        transform_wind(&mut doc, 2.0, 90.0);
+        let w = &doc["environment"]["wind"]["constant"];
+        assert!(
+            w["east_m_s"].as_f64().unwrap().abs() < 1e-15 && (w["north_m_s"].as_f64().unwrap() + 6.0).abs() < 1e-15,
+            "{w}"
+        );
+        let mut doc = serde_json::json!({"environment": {"wind": {"from": {"speed_m_s": 5.0, "from_deg": 270.0}}}});
+        transform_wind(&mut doc, 1.1, -10.0);
+        assert_eq!(doc["environment"]["wind"]["from"], serde_json::json!({"speed_m_s": 5.5, "from_deg": 260.0}));
+        let (e, n) = crate::wire::from_bearing(5.0, 270.0);
+        assert!((e - 5.0).abs() < 1e-14 && n.abs() < 1e-14);
     }
 
     /// The type-7 median of 1..=4 is 2.5, its p25 1.75 (h = 3·0.25 = 0.75).

@@ -938,6 +938,8 @@ impl Case {
                 propellant_table: table,
                 nozzle_exit_radius_m: self.num_at(a, "/nozzle_radius")?,
                 reference_pressure_pa: None,
+                total_impulse_ns: None,
+                thrust_factor: 1.0,
             },
             source,
             rocketpy_points,

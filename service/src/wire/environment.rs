@@ -98,12 +98,28 @@ pub enum WindSpec {
         /// Towards north, m/s.
         north_m_s: Vec<f64>,
     },
+    /// The same at every height, as a forecast gives it: a speed and the direction it blows
+    /// from, degrees clockwise from north (270: a west wind, blowing towards the east).
+    From {
+        /// Speed, m/s, >= 0.
+        speed_m_s: f64,
+        /// Where it blows from, degrees clockwise from north.
+        from_deg: f64,
+    },
 }
 
 impl Default for WindSpec {
     fn default() -> Self {
         WindSpec::Constant { east_m_s: 0.0, north_m_s: 0.0 }
     }
+}
+
+/// East and north components of a wind of `speed` blowing from the bearing `from_deg`: towards
+/// the opposite bearing, so u = −s sin φ, v = −s cos φ (the meteorological convention, WMO-No. 8,
+/// "Guide to Instruments and Methods of Observation", 2018, vol. I, ch. 5, §5.1.1).
+pub fn from_bearing(speed_m_s: f64, from_deg: f64) -> (f64, f64) {
+    let (s, c) = from_deg.to_radians().sin_cos();
+    (-speed_m_s * s, -speed_m_s * c)
 }
 
 impl EnvironmentSpec {
@@ -153,6 +169,11 @@ impl EnvironmentSpec {
                 finite("environment.wind.constant.north_m_s", *north_m_s)?,
                 0.0,
             )),
+            WindSpec::From { speed_m_s, from_deg } => {
+                let speed = super::non_negative("environment.wind.from.speed_m_s", *speed_m_s)?;
+                let (e, n) = from_bearing(speed, finite("environment.wind.from.from_deg", *from_deg)?);
+                Wind::Constant(Vec3::new(e, n, 0.0))
+            }
             WindSpec::Table { height_m, east_m_s, north_m_s } => Wind::Table(
                 WindTable::new(height_m.clone(), east_m_s.clone(), north_m_s.clone())
                     .map_err(|e| err("environment.wind.table", e.to_string()))?,

@@ -17,7 +17,7 @@ mod rocket;
 mod settings;
 
 pub use brakes::{AirBrakesSpec, BrakeModeSpec};
-pub use environment::{AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
+pub use environment::{from_bearing, AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
 pub use launch::LaunchSpec;
 pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, PropellantTableSpec, ThrustSpec};
 pub use recovery::{ParachuteSpec, TriggerSpec};

@@ -58,6 +58,20 @@ pub struct MotorSpec {
     /// The pressure the curve was measured at, Pa (thrust is corrected to ambient pressure).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_pressure_pa: Option<f64>,
+    /// Scales the curve's thrust so that its total impulse is this, N·s (default: the curve's
+    /// own). Thrust-scaled: the burn time and the propellant stay, so the effective exhaust
+    /// velocity changes with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_impulse_ns: Option<f64>,
+    /// A multiplier on the thrust at every point of the curve, after `total_impulse_ns`
+    /// (default 1): the impulse scales with it, thrust-scaled as above. A sweep disperses a real
+    /// curve's impulse coherently by dispersing this one factor.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub thrust_factor: f64,
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// Grain data (RocketPy `SolidMotor`).
@@ -133,6 +147,37 @@ pub enum ThrustSpec {
 
 fn one() -> f64 {
     1.0
+}
+
+/// The curve with its thrust scaled to `total_impulse_ns` (if given), then by `factor`: every
+/// thrust value times one number, so the curve's shape and burn time stay and its trapezoid
+/// impulse, linear in the thrust values, scales by exactly that number.
+fn scale_thrust(
+    mut points: Vec<(f64, f64)>,
+    total_impulse_ns: Option<f64>,
+    factor: f64,
+    path: &str,
+) -> Result<Vec<(f64, f64)>, FieldError> {
+    let mut k = positive(&format!("{path}.thrust_factor"), factor)?;
+    if let Some(total) = total_impulse_ns {
+        let total = positive(&format!("{path}.total_impulse_ns"), total)?;
+        let mut impulse = 0.0;
+        let mut prev = (0.0, 0.0);
+        for &(t, f) in &points {
+            impulse += 0.5 * (prev.1 + f) * (t - prev.0);
+            prev = (t, f);
+        }
+        if !(impulse > 0.0 && impulse.is_finite()) {
+            return Err(err(format!("{path}.total_impulse_ns"), "the curve has no impulse to scale"));
+        }
+        k *= total / impulse;
+    }
+    if k != 1.0 {
+        for p in &mut points {
+            p.1 *= k;
+        }
+    }
+    Ok(points)
 }
 
 fn motor_err(prefix: &str, e: motor::MotorError) -> FieldError {
@@ -231,6 +276,7 @@ impl MotorSpec {
                 parametric_curve(*total_impulse_ns, *burn_time_s, *start_over_average)
             }
         };
+        let points = scale_thrust(points, self.total_impulse_ns, self.thrust_factor, path)?;
         let curve = ThrustCurve::new(points).map_err(|e| match e {
             motor::MotorError::Invalid { field, reason } => err(format!("{path}.thrust.{field}"), reason),
             other => motor_err(path, other),

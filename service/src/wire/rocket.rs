@@ -574,14 +574,16 @@ pub struct NormalForceTableSpec {
     pub cp_station_m: Vec<Vec<f64>>,
 }
 
-fn cd_table(path: &str, cd: &CdSpec) -> Result<MachTable, FieldError> {
+/// A declared drag, every value times `factor` (the drag factor: one draw scales the whole
+/// curve coherently).
+fn cd_table(path: &str, cd: &CdSpec, factor: f64) -> Result<MachTable, FieldError> {
     match cd {
-        CdSpec::Constant(c) => Ok(MachTable::constant(non_negative(path, *c)?)),
+        CdSpec::Constant(c) => Ok(MachTable::constant(non_negative(path, *c)? * factor)),
         CdSpec::Table(rows) => {
             if rows.iter().any(|r| !(r[1] >= 0.0)) {
                 return Err(err(path, "drag coefficients must be >= 0"));
             }
-            MachTable::new(path, rows.iter().map(|r| r[0]).collect(), rows.iter().map(|r| r[1]).collect())
+            MachTable::new(path, rows.iter().map(|r| r[0]).collect(), rows.iter().map(|r| r[1] * factor).collect())
                 .map_err(|e| err(path, e.to_string().split_once(": ").map_or(e.to_string(), |x| x.1.to_string())))
         }
     }
@@ -837,9 +839,9 @@ impl RocketSpec {
         positive(&format!("{p}.normal_force_factor"), a.normal_force_factor)?;
         let (power_off, power_on) = match (&a.power_off_drag, &a.power_on_drag) {
             (Some(off), on) => {
-                let power_off = cd_table(&format!("{p}.power_off_drag"), off)?;
+                let power_off = cd_table(&format!("{p}.power_off_drag"), off, a.drag_factor)?;
                 let power_on = match on {
-                    Some(cd) => cd_table(&format!("{p}.power_on_drag"), cd)?,
+                    Some(cd) => cd_table(&format!("{p}.power_on_drag"), cd, a.drag_factor)?,
                     None => power_off.clone(),
                 };
                 (power_off, power_on)

@@ -1,0 +1,168 @@
+//! Dispersions on real inputs: one factor on a whole thrust curve or drag table, the wind as a
+//! speed and a direction, truncated normals and the rail's tilt through vertical, and the worked
+//! club example of docs/service.md.
+
+use std::path::PathBuf;
+
+use hpr_service::examples;
+use hpr_service::request::FlightLimits;
+use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
+use hpr_service::wire::Flight;
+use serde_json::{json, Value};
+
+fn reference(rel: &str) -> PathBuf {
+    let dir = std::env::var_os("HPR_REFERENCE_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/reference")));
+    let p = dir.join(rel);
+    assert!(p.exists(), "reference data missing: {} (set HPR_REFERENCE_DIR)", p.display());
+    p
+}
+
+/// Runs a sweep request on two threads; returns its run lines and the aggregate.
+fn sweep(body: Value) -> (Vec<Value>, Value) {
+    let req: SweepRequest = serde_json::from_value(body).unwrap();
+    let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let mut text = Vec::new();
+    let mut writer = plan.writer();
+    run_sweep(&plan, &pool, 32, &|| false, &NoHooks, &mut *writer, |chunk, _| {
+        text.extend_from_slice(&chunk);
+        Ok(())
+    })
+    .unwrap();
+    let lines: Vec<Value> =
+        String::from_utf8(text).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let runs = lines.iter().filter(|l| l["type"] == "run").cloned().collect();
+    (runs, lines.last().unwrap().clone())
+}
+
+/// hpr98-l on a real Cesaroni M1670 `.eng` curve (RocketPy's data folder).
+fn on_real_motor() -> Value {
+    let eng = std::fs::read_to_string(reference("rocketpy/data/motors/cesaroni/Cesaroni_M1670.eng")).unwrap();
+    let mut f: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    f["motors"][0] = json!({"nozzle_station_m": 2.28, "thrust": {"eng": {"text": eng}}, "nozzle_exit_radius_m": 0.02});
+    f
+}
+
+/// A factor of 1.02 on a real `.eng` curve gives exactly 1.02 times its impulse: every thrust
+/// value is multiplied by the one number and the trapezoid impulse is linear in them, so the
+/// ratio is 1.02 to the rounding of a sum of 15 products (a few units in the last place, 1e-15).
+/// A `total_impulse_ns` scales the curve to that impulse, to the same rounding.
+#[test]
+fn analytic_thrust_factor_scales_a_real_curves_impulse_exactly() {
+    let build = |f: &Value| Flight::from_json(&f.to_string()).unwrap().build().unwrap();
+    let impulse = |f: &Value| build(f).vehicle.motors[0].motor.curve.total_impulse_ns();
+    let base = on_real_motor();
+    let mut scaled = base.clone();
+    scaled["motors"][0]["thrust_factor"] = json!(1.02);
+    let (i0, i1) = (impulse(&base), impulse(&scaled));
+    assert!((i1 / i0 - 1.02).abs() < 1e-15, "impulse {i0} N·s × 1.02 gave {i1}: ratio {}", i1 / i0);
+    assert_eq!(
+        build(&base).vehicle.motors[0].motor.burn_time_s(),
+        build(&scaled).vehicle.motors[0].motor.burn_time_s()
+    );
+    let mut total = base.clone();
+    total["motors"][0]["total_impulse_ns"] = json!(6000.0);
+    assert!((impulse(&total) / 6000.0 - 1.0).abs() < 1e-15, "{}", impulse(&total));
+    // In a sweep, the factor is a dispersible number although the flight leaves it at 1.
+    let (runs, _) = sweep(json!({"flight": base, "runs": 3, "seed": 5,
+        "dispersion": {"/motors/0/thrust_factor": {"normal": {"std": 0.02}, "scale": "relative"}}}));
+    assert!(runs.iter().all(|r| r["summary"]["termination"] == "ground_hit"));
+    assert_ne!(runs[0]["sampled"]["/motors/0/thrust_factor"], json!(1.0));
+}
+
+fn std_apogee(agg: &Value) -> f64 {
+    agg["apogee_agl_m"]["std"].as_f64().unwrap()
+}
+
+/// One drag factor scales the whole declared table coherently. On a rocket whose C_D is the
+/// same at every Mach (a constant written as a table), a normal 8 % factor is the same sweep as
+/// dispersing the constant itself by 8 %: the same draw (the one key's first word of each
+/// run's stream) gives c·(1 + d) either way, so the apogees and their spread agree to the last
+/// bit; 1e-12 allows only rounding. And on the example's real table, dispersing each point on
+/// its own under-disperses the apogee, as the issue measured (σ 94 m against 214 m): here
+/// under 60 % of the coherent factor's spread.
+#[test]
+fn val_coherent_drag_factor_is_the_constant_cd_sweep() {
+    let mut table: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    table["rocket"]["aerodynamics"]["power_off_drag"] = json!([[0.0, 0.5], [1.0, 0.5], [3.0, 0.5]]);
+    table["rocket"]["aerodynamics"]["power_on_drag"] = json!([[0.0, 0.5], [1.0, 0.5], [3.0, 0.5]]);
+    let mut constant = table.clone();
+    constant["rocket"]["aerodynamics"]["power_off_drag"] = json!(0.5);
+    constant["rocket"]["aerodynamics"].as_object_mut().unwrap().remove("power_on_drag");
+    let n = 200;
+    let eight = json!({"normal": {"std": 0.08}, "scale": "relative"});
+    let (_, by_factor) = sweep(
+        json!({"flight": table, "runs": n, "seed": 3, "dispersion": {"/rocket/aerodynamics/drag_factor": eight}}),
+    );
+    let (_, by_constant) = sweep(
+        json!({"flight": constant, "runs": n, "seed": 3, "dispersion": {"/rocket/aerodynamics/power_off_drag": eight}}),
+    );
+    let (a, b) = (std_apogee(&by_factor), std_apogee(&by_constant));
+    assert!((a / b - 1.0).abs() < 1e-12, "apogee σ {a} m with the factor, {b} m with the constant");
+    assert!(a > 50.0, "an 8 % drag spread moves the apogee: σ {a} m");
+
+    let real: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    let (_, coherent) = sweep(
+        json!({"example": "hpr98-l", "runs": n, "seed": 3, "dispersion": {"/rocket/aerodynamics/drag_factor": eight}}),
+    );
+    let mut each = serde_json::Map::new();
+    for which in ["power_off_drag", "power_on_drag"] {
+        for k in 0..real["rocket"]["aerodynamics"][which].as_array().unwrap().len() {
+            each.insert(format!("/rocket/aerodynamics/{which}/{k}/1"), eight.clone());
+        }
+    }
+    let (_, pointwise) = sweep(json!({"example": "hpr98-l", "runs": n, "seed": 3, "dispersion": each}));
+    let (c, p) = (std_apogee(&coherent), std_apogee(&pointwise));
+    eprintln!("apogee σ: coherent factor {c:.1} m, each point alone {p:.1} m, constant-C_D {b:.1} m");
+    assert!(p < 0.6 * c, "each point alone σ {p} m, one factor σ {c} m");
+}
+
+/// A normal draw of the rail's inclination around 87° crosses 90° and fails those runs; the
+/// tilt from vertical (3° ± 3°) goes through vertical to lean the other way, and none fails.
+/// A truncated normal never leaves its bounds.
+#[test]
+fn regress_tilt_through_vertical_and_truncated_draws() {
+    let base = json!({"example": "hpr54-j", "runs": 60, "seed": 11, "overrides": {"/launch/inclination_deg": 87.0}});
+    let mut by_inclination = base.clone();
+    by_inclination["dispersion"] = json!({"launch.inclination_deg": {"normal": {"std": 3.0}}});
+    let (_, agg) = sweep(by_inclination);
+    // P(z > 1) = 16 %: about 10 of 60 runs above 90°.
+    assert!(agg["failed"]["total"].as_u64().unwrap() >= 5, "{}", agg["failed"]);
+    let mut by_tilt = base.clone();
+    by_tilt["dispersion"] = json!({"launch.tilt_deg": {"normal": {"std": 3.0}}});
+    let (runs, agg) = sweep(by_tilt);
+    assert_eq!(agg["failed"]["total"], 0, "{}", agg["failed"]);
+    // A rail leaning the other way lands the other way: heading 0, so north of the pad for a
+    // positive tilt and south for a negative one, in the example's light wind.
+    let through: Vec<&Value> =
+        runs.iter().filter(|r| r["sampled"]["launch.tilt_deg"].as_f64().unwrap() < -2.0).collect();
+    assert!(!through.is_empty());
+    assert!(through.iter().all(|r| r["summary"]["apogee_north_m"].as_f64().unwrap() < 0.0));
+
+    let mut truncated = base.clone();
+    truncated["dispersion"] = json!({"/launch/heading_deg": {"normal": {"mean": 10.0, "std": 30.0, "min": 0.0, "max": 20.0}, "scale": "value"}});
+    let (runs, _) = sweep(truncated);
+    for r in &runs {
+        let h = r["sampled"]["/launch/heading_deg"].as_f64().unwrap();
+        assert!((0.0..=20.0).contains(&h), "{h}");
+    }
+}
+
+/// The worked club example (docs/service.md): "4–6 m/s from 260–280°, ±2 % impulse, ±8 % drag",
+/// with the wind as a speed and a direction. Every run's wind is within what was asked, and a
+/// west wind carries the landings east of the pad.
+#[test]
+fn val_club_example_wind_from_the_west() {
+    let mut body: Value = serde_json::from_str(include_str!("../examples/sweeps/club.json")).unwrap();
+    body["runs"] = json!(100);
+    let (runs, agg) = sweep(body);
+    assert_eq!(agg["failed"]["total"], 0);
+    for r in &runs {
+        let s = &r["sampled"];
+        assert!((4.0..=6.0).contains(&s["wind.speed_m_s"].as_f64().unwrap()));
+        assert!((260.0..=280.0).contains(&s["wind.from_deg"].as_f64().unwrap()));
+    }
+    assert!(agg["landing"]["east_m"]["mean"].as_f64().unwrap() > 200.0, "{}", agg["landing"]["east_m"]);
+}
