@@ -2,7 +2,7 @@
 //! body (RocketPy's Valetudo example's airframe mass, inertia and stations, `valetudo_inputs.json`)
 //! on a motor whose thrust curve this project defines itself.
 
-use crate::aero::{Aerodynamics, Drag, LiftSurface, MachTable};
+use crate::aero::{Aerodynamics, Lift, LiftSurface, MachTable};
 use crate::atmosphere::{Atmosphere, AtmosphereTable, Wind};
 use crate::earth::{Earth, EarthModel, Geodetic};
 use crate::frames::Mat3;
@@ -35,18 +35,19 @@ pub fn test_motor() -> Motor {
 /// ogive's 0.466 L) and three fins (C_Nα 5 at 2.06 m).
 pub fn test_aero() -> Aerodynamics {
     let mut a = Aerodynamics::constant_drag(0.5, DIAMETER_M);
-    a.surfaces = vec![
-        LiftSurface { name: "nose".into(), cn_alpha: MachTable::constant(2.0), station_m: 0.128 },
-        LiftSurface { name: "fins".into(), cn_alpha: MachTable::constant(5.0), station_m: 2.06 },
-    ];
+    a.lift = Lift::from_surfaces(
+        vec![
+            LiftSurface::slope("nose", MachTable::constant(2.0), 0.128),
+            LiftSurface::slope("fins", MachTable::constant(5.0), 2.06),
+        ],
+        None,
+    );
     a
 }
 
 /// No aerodynamic force at all: a vacuum for the rocket whatever the air.
 pub fn no_aero() -> Aerodynamics {
-    let mut a = Aerodynamics::constant_drag(0.0, DIAMETER_M);
-    a.drag = Drag { power_off: MachTable::constant(0.0), power_on: MachTable::constant(0.0) };
-    a
+    Aerodynamics::constant_drag(0.0, DIAMETER_M)
 }
 
 /// The Valetudo-like vehicle on `aero`, with or without its motor.

@@ -182,21 +182,11 @@ impl<'a> SummaryRecorder<'a> {
     }
 }
 
-/// The static margin at time `t_s` at Mach 0: (x_cp − x_cg)/d from the lift surfaces.
+/// The static margin at time `t_s` at Mach 0: (x_cp − x_cg)/d from the normal force.
 pub fn static_margin_cal(sim: &Simulation, t_s: f64) -> Option<f64> {
-    let aero = &sim.vehicle.aero;
-    let (mut cn, mut moment) = (0.0, 0.0);
-    for s in &aero.surfaces {
-        let c = s.cn_alpha.at(0.0);
-        cn += c;
-        moment += c * s.station_m;
-    }
-    if aero.surfaces.is_empty() || cn <= 0.0 {
-        return None;
-    }
     let burning: Vec<bool> = sim.vehicle.motors.iter().map(|m| t_s >= m.ignition_s && t_s < m.burnout_s()).collect();
     let cg = -sim.vehicle.mass_props(t_s, &burning).r.z();
-    Some((moment / cn - cg) / aero.reference_length_m)
+    sim.vehicle.aero.static_margin_cal(0.0, cg)
 }
 
 impl Recorder for SummaryRecorder<'_> {

@@ -213,9 +213,9 @@ fn analytic_pitch_oscillation_matches_linear_theory() {
     let rho = sim.env.atmosphere.air(0.0).unwrap().density_kg_m3;
     let qa = 0.5 * rho * v * v * aero.reference_area_m2;
     let (mut c0, mut c1, mut c2) = (0.0, 0.0, 0.0);
-    for s in &aero.surfaces {
-        let c = s.cn_alpha.at(0.0);
-        let l = s.station_m - x_cg;
+    for k in 0..aero.lift.kinds().len() {
+        let (c, x) = aero.lift.surface_at(k, 0.0);
+        let l = x - x_cg;
         c0 += c;
         c1 += c * l;
         c2 += c * l * l;
@@ -315,7 +315,7 @@ fn analytic_canted_fins_spin_to_the_balance() {
     };
     let mut aero = no_aero();
     let (c_l0, c_lp) = (0.01, -5.0);
-    aero.roll = Some(hpr_engine::aero::Roll { c_l0, c_lp });
+    aero.lift = hpr_engine::aero::Lift::from_surfaces(Vec::new(), Some(hpr_engine::aero::Roll { c_l0, c_lp }));
     let mut sim = free_sim(aero.clone(), 0.0, start);
     sim.settings.time_cap_s = 8.0;
     let mut rec = Memory::default();

@@ -215,8 +215,7 @@ fn conserve_added_brake_is_the_doubled_drag() {
     let mut braked = test_flight(Wind::CALM);
     braked.air_brakes.push(brake(1.0));
     let mut doubled = test_flight(Wind::CALM);
-    doubled.vehicle.aero.drag.power_off = hpr_engine::aero::MachTable::constant(1.0);
-    doubled.vehicle.aero.drag.power_on = hpr_engine::aero::MachTable::constant(1.0);
+    doubled.vehicle.aero.drag = hpr_engine::aero::Drag::declared(hpr_engine::aero::MachTable::constant(1.0));
     let (a, b) = (apogee(&braked), apogee(&doubled));
     assert!((a.0 - b.0).abs() < 1e-9 * b.0, "braked {} m, doubled drag {} m", a.0, b.0);
     let mut retracted = test_flight(Wind::CALM);

@@ -208,9 +208,14 @@ fn val_rocketpy_surface_slopes_and_centres_of_pressure() {
                 );
             }
             let cp = case.station(z_of(t)) + num(t, "cpz");
-            let e = (o.station_m - cp).abs();
+            let e = (o.station_m.at(0.0) - cp).abs();
             worst_cp_m = worst_cp_m.max(e);
-            assert!(e < REL_TOL * cp.abs().max(1.0), "{name} {}: CP station {} vs RocketPy {cp}", o.name, o.station_m);
+            assert!(
+                e < REL_TOL * cp.abs().max(1.0),
+                "{name} {}: CP station {} vs RocketPy {cp}",
+                o.name,
+                o.station_m.at(0.0)
+            );
         }
     }
     eprintln!("worst relative CNα difference {worst_slope:e}; worst CP difference {worst_cp_m:e} m");

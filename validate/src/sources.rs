@@ -356,10 +356,11 @@ impl CrossCheck {
 
 /// The drag hpr built, power off or on, beside RocketPy's sampled table (`mach`, `cd`).
 pub fn check_drag(sim: &Simulation, power_on: bool, mach: &[f64], cd: &[f64]) -> CrossCheck {
-    let table = if power_on { &sim.vehicle.aero.drag.power_on } else { &sim.vehicle.aero.drag.power_off };
+    // A computed drag has no table to compare: every point differs by NaN.
+    let table = sim.vehicle.aero.drag.table(power_on);
     let (mut worst, mut at) = (0.0_f64, 0.0);
     for (&m, &c) in mach.iter().zip(cd) {
-        let d = (table.at(m) - c).abs();
+        let d = table.map_or(f64::NAN, |t| (t.at(m) - c).abs());
         if d > worst || d.is_nan() {
             (worst, at) = (d, m);
         }

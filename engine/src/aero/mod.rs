@@ -1,11 +1,30 @@
-//! The aerodynamic interface the engine flies on: drag as an axial-force coefficient, and the
-//! normal force component by component, each with its slope against the Mach number and its
-//! station (the component's small-angle centre of pressure), evaluated in its own local flow
-//! (spec: Aerodynamics in flight). The declared-drag model (RocketPy's `power_off_drag` and
-//! `power_on_drag`) lives here; a component buildup (Barrowman 1967) produces the same
-//! `LiftSurface`s.
+//! The aerodynamics the engine flies on, and the one call the equations of motion make:
+//! [`Aerodynamics::loads`], the force and moment in body axes from the flow at each component
+//! (spec: Aerodynamics in flight).
+//!
+//! - `table`: quantities against the Mach number (and Mach and α), looked up by an index.
+//! - `coefficients`: the empirical and theoretical coefficients of the buildup.
+//! - `body`, `fins`: bodies of revolution and fin sets (normal force, centre of pressure,
+//!   pressure drag, roll).
+//! - `build`: the computed model of a list of components, precomputed once a flight into
+//!   tables against Mach (plus the skin friction's Reynolds number, taken in flight).
+//! - `rocketpy`: Barrowman's normal force with RocketPy 1.13.0's conventions, for parity.
+//! - `report`: the coefficient table and the stability numbers the service prints.
+//!
+//! The model page is docs/aerodynamics.md; the choices are ADRs 0002, 0009 and 0015–0018.
 
+pub mod body;
+pub mod build;
+pub mod coefficients;
+pub mod fins;
+pub mod report;
 pub mod rocketpy;
+pub mod table;
+
+pub use build::{computed, computed_lift, BuildOptions, DragBuildup, DragSplit};
+pub use table::{MachAlphaTable, MachColumns, MachGrid, MachTable};
+
+use crate::frames::{Body, Vec3};
 
 /// Errors in an aerodynamic description.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -21,126 +40,215 @@ pub enum AeroError {
     },
 }
 
-/// A quantity against the Mach number: linear between its points, constant beyond the ends
-/// (RocketPy's interpolation of its drag tables: linear, constant extrapolation).
-#[derive(Clone, Debug, PartialEq)]
-pub struct MachTable {
-    mach: Vec<f64>,
-    value: Vec<f64>,
-    /// A lookup index over equal cells of the table's span: `cell[c]` is the interval that
-    /// holds the cell's lower edge, so a query walks up from there to its own interval (a step
-    /// or two) instead of bisecting the whole table. The interval found is the bisection's.
-    cell: Vec<u32>,
-    /// Cells per unit Mach.
-    cells_per_mach: f64,
-    /// Each interval's slope (value[i+1] − value[i])/(mach[i+1] − mach[i]): a lookup then
-    /// multiplies instead of dividing, which matters on the derivative's critical path.
-    slope: Vec<f64>,
+/// How a component's normal force follows its local flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LiftKind {
+    /// q A C_Nα sin α along the crossing air (noses, transitions, three or more fins, tube
+    /// fins): −½ρA C_Nα |v| v_⊥.
+    Slope,
+    /// Body lift, q A K sin²α along the crossing air (Galejs 1999): −½ρA K |v_⊥| v_⊥.
+    BodyLift,
+    /// One or two fins, which lift only across their own planes: −½ρA C_Nα |v| M v_⊥ with M
+    /// their roll-position matrix (xx, xy, yy) (Niskanen 2013, eq. 3.39).
+    Directional([f64; 3]),
 }
 
-/// Lookup cells per table interval: enough that a cell spans about a quarter of a mean interval.
-const CELLS_PER_INTERVAL: usize = 4;
-
-impl MachTable {
-    /// One value at every Mach number.
-    pub fn constant(value: f64) -> Self {
-        Self::indexed(vec![0.0], vec![value])
-    }
-
-    /// The table with its lookup index (`mach` strictly increasing and finite).
-    fn indexed(mach: Vec<f64>, value: Vec<f64>) -> Self {
-        let n = mach.len();
-        if n < 2 {
-            return Self { mach, value, cell: Vec::new(), cells_per_mach: 0.0, slope: Vec::new() };
-        }
-        let slope = (0..n - 1).map(|i| (value[i + 1] - value[i]) / (mach[i + 1] - mach[i])).collect();
-        let cells = CELLS_PER_INTERVAL * (n - 1);
-        let cells_per_mach = cells as f64 / (mach[n - 1] - mach[0]);
-        // Each cell's interval: the last knot at or below its edge (the edge is at or above
-        // mach[0]), at most the last interval. The edges increase, so one pass finds them all.
-        let mut i = 0;
-        let cell = (0..cells)
-            .map(|c| {
-                let edge = mach[0] + c as f64 / cells_per_mach;
-                while i + 1 < n - 1 && mach[i + 1] <= edge {
-                    i += 1;
-                }
-                i as u32
-            })
-            .collect();
-        Self { mach, value, cell, cells_per_mach, slope }
-    }
-    /// A table from strictly increasing, non-negative Mach numbers and finite values.
-    pub fn new(field: &str, mach: Vec<f64>, value: Vec<f64>) -> Result<Self, AeroError> {
-        let bad = |reason: &str| AeroError::Invalid { field: field.to_string(), reason: reason.to_string() };
-        if mach.is_empty() || mach.len() != value.len() {
-            return Err(bad("needs at least one point and as many values as Mach numbers"));
-        }
-        if mach.iter().chain(value.iter()).any(|v| !v.is_finite()) || mach[0] < 0.0 {
-            return Err(bad("Mach numbers must be finite and non-negative, values finite"));
-        }
-        if mach.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(bad("Mach numbers must be strictly increasing"));
-        }
-        Ok(Self::indexed(mach, value))
-    }
-    /// The value at Mach `m`.
-    #[inline(always)]
-    pub fn at(&self, m: f64) -> f64 {
-        let (x, y) = (&self.mach, &self.value);
-        if m <= x[0] {
-            return y[0];
-        }
-        let n = x.len();
-        if m >= x[n - 1] {
-            return y[n - 1];
-        }
-        // The interval x[i] <= m < x[i+1]: from the cell's, up. A cell's edge may round to
-        // just above its true place, so its interval is also checked from below.
-        let c = (((m - x[0]) * self.cells_per_mach) as usize).min(self.cell.len() - 1);
-        let mut i = self.cell[c] as usize;
-        while i > 0 && x[i] > m {
-            i -= 1;
-        }
-        while x[i + 1] <= m {
-            i += 1;
-        }
-        y[i] + (m - x[i]) * self.slope[i]
-    }
-    /// The largest value in the table.
-    pub fn max_value(&self) -> f64 {
-        self.value.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-    }
-}
-
-/// The drag: the axial-force coefficient on the reference area, power off and power on.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Drag {
-    /// While no motor burns.
-    pub power_off: MachTable,
-    /// While any motor burns.
-    pub power_on: MachTable,
-}
-
-/// One component's normal force: q A C_Nα(M) sin α along the crossing air at its station.
+/// One component's normal force, as a model is built: its coefficient and station against Mach.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LiftSurface {
-    /// A name for the recorder and errors.
+    /// A name for reports.
     pub name: String,
-    /// The normal-force slope on the reference area, per radian, against Mach.
+    /// How it follows its flow.
+    pub kind: LiftKind,
+    /// The normal-force slope (or body-lift coefficient) on the reference area, per radian,
+    /// against Mach.
     pub cn_alpha: MachTable,
-    /// The station where it acts (its centre of pressure), m aft of the nose tip.
-    pub station_m: f64,
+    /// The station where it acts (its centre of pressure), m aft of the nose tip, against Mach.
+    pub station_m: MachTable,
 }
 
-/// Roll forcing and damping of a canted fin set: a moment q A d (C_l0 cos α + C_lp p d / 2V)
-/// about z_B (spec: Aerodynamics in flight, Roll; Barrowman 1967, roll forcing and damping).
+impl LiftSurface {
+    /// A slope at a fixed station.
+    pub fn slope(name: impl Into<String>, cn_alpha: MachTable, station_m: f64) -> Self {
+        Self { name: name.into(), kind: LiftKind::Slope, cn_alpha, station_m: MachTable::constant(station_m) }
+    }
+}
+
+/// Roll forcing and damping of canted fins: a moment q A d (C_l0 cos α + C_lp p d / 2V) about
+/// z_B (spec: Aerodynamics in flight, Roll; Barrowman 1967, roll forcing and damping).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Roll {
     /// Rolling-moment coefficient from the cant, per reference area and length.
     pub c_l0: f64,
     /// Roll-damping coefficient (negative), per unit p d / 2V.
     pub c_lp: f64,
+}
+
+/// A declared normal force: C_N and the centre of pressure against Mach and α, at the centre of
+/// mass's flow (RASAero II's tables); the components add only the part the rotation makes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalTable {
+    /// C_N on the reference area.
+    pub cn: MachAlphaTable,
+    /// Centre of pressure, m aft of the nose tip.
+    pub cp_station_m: MachAlphaTable,
+}
+
+/// The normal force and roll: every component's coefficient and station, and the roll
+/// coefficients, as columns on one Mach grid, so one lookup serves them all.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lift {
+    /// Two columns a component (coefficient, station), then C_l0 and C_lp when `roll`.
+    columns: MachColumns,
+    kinds: Vec<LiftKind>,
+    names: Vec<String>,
+    roll: bool,
+    /// A declared table replacing the components' own force at the centre of mass's flow.
+    pub table: Option<NormalTable>,
+}
+
+impl Lift {
+    /// No normal force and no roll.
+    pub fn none() -> Self {
+        Self { columns: MachColumns::empty(), kinds: Vec::new(), names: Vec::new(), roll: false, table: None }
+    }
+
+    /// From surfaces and a constant roll, on the union of their tables' grids: each column is
+    /// its table's value at that table's own points (so the same bits as its table).
+    pub fn from_surfaces(surfaces: Vec<LiftSurface>, roll: Option<Roll>) -> Self {
+        let mut grid: Vec<f64> = vec![0.0];
+        for s in &surfaces {
+            grid.extend_from_slice(s.cn_alpha.points().0);
+            grid.extend_from_slice(s.station_m.points().0);
+        }
+        grid.sort_by(f64::total_cmp);
+        grid.dedup();
+        let cols = 2 * surfaces.len() + if roll.is_some() { 2 } else { 0 };
+        let columns = MachColumns::sample(grid, cols, |m| {
+            let mut row: Vec<f64> = surfaces.iter().flat_map(|s| [s.cn_alpha.at(m), s.station_m.at(m)]).collect();
+            if let Some(r) = &roll {
+                row.extend([r.c_l0, r.c_lp]);
+            }
+            row
+        });
+        Self {
+            columns,
+            kinds: surfaces.iter().map(|s| s.kind).collect(),
+            names: surfaces.into_iter().map(|s| s.name).collect(),
+            roll: roll.is_some(),
+            table: None,
+        }
+    }
+
+    /// Sampled on `mach`: `row(m)` returns each component's (coefficient, station), then C_l0
+    /// and C_lp when `roll`.
+    pub fn sampled<F: FnMut(f64) -> Vec<f64>>(
+        mach: Vec<f64>,
+        kinds: Vec<LiftKind>,
+        names: Vec<String>,
+        roll: bool,
+        row: F,
+    ) -> Self {
+        let cols = 2 * kinds.len() + if roll { 2 } else { 0 };
+        Self { columns: MachColumns::sample(mach, cols, row), kinds, names, roll, table: None }
+    }
+
+    /// Whether there is any normal force at all.
+    pub fn is_empty(&self) -> bool {
+        self.kinds.is_empty() && self.table.is_none()
+    }
+
+    /// The components' names.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The components' kinds.
+    pub fn kinds(&self) -> &[LiftKind] {
+        &self.kinds
+    }
+
+    /// Component `k`'s coefficient and station at Mach `m`.
+    pub fn surface_at(&self, k: usize, m: f64) -> (f64, f64) {
+        let at = self.columns.locate(m);
+        (self.columns.get(at, 2 * k), self.columns.get(at, 2 * k + 1))
+    }
+
+    /// (C_l0, C_lp) at Mach `m`; None without fins.
+    pub fn roll_at(&self, m: f64) -> Option<(f64, f64)> {
+        let c = 2 * self.kinds.len();
+        self.roll.then(|| (self.columns.at(m, c), self.columns.at(m, c + 1)))
+    }
+
+    /// Component `k`'s small-angle slope for a crossflow along x_B (the plane of the
+    /// coefficient tables): its column, times xx of its roll-position matrix for one or two
+    /// fins; zero for body lift, which has no slope at α = 0.
+    fn slope_along_x(&self, k: usize, m: f64) -> (f64, f64) {
+        let (cn, x) = self.surface_at(k, m);
+        match self.kinds[k] {
+            LiftKind::Slope => (cn, x),
+            LiftKind::BodyLift => (0.0, x),
+            LiftKind::Directional([xx, _, _]) => (cn * xx, x),
+        }
+    }
+
+    /// The small-angle centre of pressure at Mach `m` for a crossflow along x_B: Σ C_Nα x /
+    /// Σ C_Nα over the slopes, m aft of the nose tip; None when they sum to zero. A declared
+    /// table gives its own at α = 0.
+    pub fn cp_station_m(&self, m: f64) -> Option<f64> {
+        if let Some(t) = &self.table {
+            return Some(t.cp_station_m.at(m, 0.0));
+        }
+        let (mut sum, mut moment) = (0.0, 0.0);
+        for k in 0..self.kinds.len() {
+            if self.kinds[k] == LiftKind::BodyLift {
+                continue;
+            }
+            let (cn, x) = self.slope_along_x(k, m);
+            sum += cn;
+            moment += cn * x;
+        }
+        (sum != 0.0 && sum.is_finite()).then(|| moment / sum)
+    }
+
+    /// The total small-angle slope Σ C_Nα at Mach `m` for a crossflow along x_B, per radian (a
+    /// declared table's C_N/α at 10⁻³ rad).
+    pub fn cn_alpha(&self, m: f64) -> f64 {
+        if let Some(t) = &self.table {
+            let a = 1e-3;
+            return t.cn.at(m, a) / a;
+        }
+        (0..self.kinds.len()).map(|k| self.slope_along_x(k, m).0).sum()
+    }
+}
+
+/// The drag coefficient model.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Drag {
+    /// Declared tables (RocketPy's `power_off_drag` and `power_on_drag`, or another tool's),
+    /// each already times its factor; the axial force is −q A C_A cos α (ADR 0002).
+    Declared {
+        /// While no motor burns.
+        power_off: MachTable,
+        /// While any motor burns.
+        power_on: MachTable,
+    },
+    /// The component buildup, precomputed against Mach, with its Reynolds-number terms.
+    Computed(Box<build::DragBuildup>),
+}
+
+impl Drag {
+    /// A declared table, the same power on and off.
+    pub fn declared(cd: MachTable) -> Self {
+        Drag::Declared { power_off: cd.clone(), power_on: cd }
+    }
+    /// The declared table flown power on or off; None for the computed drag.
+    pub fn table(&self, power_on: bool) -> Option<&MachTable> {
+        match self {
+            Drag::Declared { power_off, power_on: on } => Some(if power_on { on } else { power_off }),
+            Drag::Computed(_) => None,
+        }
+    }
 }
 
 /// The aerodynamic model the engine flies on.
@@ -152,12 +260,43 @@ pub struct Aerodynamics {
     pub reference_length_m: f64,
     /// Drag.
     pub drag: Drag,
-    /// Normal-force components; empty for a drag-only (point-mass-like) body.
-    pub surfaces: Vec<LiftSurface>,
-    /// Roll forcing and damping, if any.
-    pub roll: Option<Roll>,
-    /// The highest Mach number the normal-force model covers; faster flow is an error.
+    /// Normal force and roll.
+    pub lift: Lift,
+    /// The highest Mach number the models cover; flow at or beyond it is an error.
     pub max_mach: f64,
+}
+
+/// The flow the aerodynamics sees at one instant, body axes.
+#[derive(Clone, Copy, Debug)]
+pub struct Flow {
+    /// The nose tip's velocity relative to the air, m/s.
+    pub v_o_air: Vec3<Body>,
+    /// The centre of mass's velocity relative to the air, m/s.
+    pub v_cm_air: Vec3<Body>,
+    /// The body rates, rad/s.
+    pub omega: Vec3<Body>,
+    /// |v_cm_air|, m/s.
+    pub speed_m_s: f64,
+    /// The Mach number at the centre of mass.
+    pub mach: f64,
+    /// Air density, kg/m³.
+    pub rho_kg_m3: f64,
+    /// Air's dynamic viscosity, Pa·s.
+    pub viscosity_pa_s: f64,
+    /// Whether a motor burns (a declared power-on table applies).
+    pub powered: bool,
+    /// The burning motors' nozzle exit area, m², taken off the base's drag (zero when the
+    /// whole base is kept under power).
+    pub exit_area_m2: f64,
+}
+
+/// The aerodynamic force and its moment about the nose tip O, body axes.
+#[derive(Clone, Copy, Debug)]
+pub struct Loads {
+    /// Force, N.
+    pub force: Vec3<Body>,
+    /// Moment about O, N·m.
+    pub moment: Vec3<Body>,
 }
 
 impl Aerodynamics {
@@ -167,12 +306,147 @@ impl Aerodynamics {
         Self {
             reference_area_m2: area,
             reference_length_m: reference_diameter_m,
-            drag: Drag { power_off: MachTable::constant(cd), power_on: MachTable::constant(cd) },
-            surfaces: Vec::new(),
-            roll: None,
+            drag: Drag::declared(MachTable::constant(cd)),
+            lift: Lift::none(),
             max_mach: 5.0,
         }
     }
+
+    /// Whether the flow at Mach `mach` is outside the models: at or past `max_mach` with a
+    /// normal force or a computed drag (a declared drag table alone covers any Mach).
+    #[inline]
+    pub fn out_of_range(&self, mach: f64) -> bool {
+        mach >= self.max_mach && (!self.lift.is_empty() || matches!(self.drag, Drag::Computed(_)))
+    }
+
+    /// The drag coefficient at a flow (before its growth with the angle of attack).
+    #[inline]
+    pub fn drag_coefficient(&self, flow: &Flow) -> f64 {
+        match &self.drag {
+            Drag::Declared { power_off, power_on } => {
+                if flow.powered {
+                    power_on.at(flow.mach)
+                } else {
+                    power_off.at(flow.mach)
+                }
+            }
+            Drag::Computed(b) => {
+                let re = flow.rho_kg_m3 * flow.speed_m_s * b.length_m / flow.viscosity_pa_s;
+                b.cd(flow.mach, re, flow.exit_area_m2).total()
+            }
+        }
+    }
+
+    /// The aerodynamic loads at a flow (spec: Aerodynamics in flight):
+    ///
+    /// - axial: −q A C_A cos α z_B, written −½ρ A C_A V u_z, for a declared drag (ADR 0002); the
+    ///   computed drag grows with α as Niskanen 2013 section 3.4.6 gives, −q A C_D f(α) sgn u_z;
+    /// - each component in its own local flow v_O − wind + ω × p_i at its station p_i, as its
+    ///   kind says, with moment p_i × F_i about O: the pitch and yaw damping, with no other
+    ///   coefficient;
+    /// - a declared normal-force table at the centre of mass's flow and centre of pressure,
+    ///   plus each component's force in its own flow less its force in the centre of mass's;
+    /// - roll: ½ρ V A d C_l0 u_z + ¼ρ V A d² C_lp p.
+    #[inline]
+    pub fn loads(&self, flow: &Flow) -> Loads {
+        self.loads_with(flow, None)
+    }
+
+    /// [`Aerodynamics::loads`] with the drag area A C_D passed through `drag_area` (air brakes,
+    /// which replace or add to it).
+    #[inline]
+    pub fn loads_with(&self, flow: &Flow, drag_area: Option<&dyn Fn(f64) -> f64>) -> Loads {
+        let rho = flow.rho_kg_m3;
+        let area = self.reference_area_m2;
+        let speed = flow.speed_m_s;
+        let u = flow.v_cm_air;
+        let w = flow.omega;
+        let mut force = match &self.drag {
+            Drag::Declared { .. } => {
+                let cd = self.drag_coefficient(flow);
+                match drag_area {
+                    None => Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * area * cd * speed * u.z()),
+                    Some(f) => Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * f(area * cd) * speed * u.z()),
+                }
+            }
+            Drag::Computed(_) => {
+                let cd = self.drag_coefficient(flow);
+                let cross = (u.x() * u.x() + u.y() * u.y()).sqrt();
+                let growth = coefficients::axial_drag_growth(cross.atan2(u.z().abs()));
+                let cd_a = match drag_area {
+                    None => area * cd,
+                    Some(f) => f(area * cd),
+                };
+                Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * cd_a * speed * speed * growth * u.z().signum())
+            }
+        };
+        let mut moment = Vec3::<Body>::zeros();
+        let lift = &self.lift;
+        if lift.kinds.is_empty() && lift.table.is_none() && !lift.roll {
+            return Loads { force, moment };
+        }
+        let at = lift.columns.locate(flow.mach);
+        let k_all = -0.5 * rho * area;
+        // Each component's force at a flow v: −½ρA c (|v| or |v_⊥|) (M) v_⊥.
+        let component = |k: usize, c: f64, v: Vec3<Body>| -> Vec3<Body> {
+            match lift.kinds[k] {
+                LiftKind::Slope => {
+                    let s = k_all * c * v.norm();
+                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                }
+                LiftKind::BodyLift => {
+                    let s = k_all * c * (v.x() * v.x() + v.y() * v.y()).sqrt();
+                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                }
+                LiftKind::Directional([xx, xy, yy]) => {
+                    let s = k_all * c * v.norm();
+                    Vec3::new(s * (xx * v.x() + xy * v.y()), s * (xy * v.x() + yy * v.y()), 0.0)
+                }
+            }
+        };
+        match &lift.table {
+            None => {
+                for k in 0..lift.kinds.len() {
+                    let c = lift.columns.get(at, 2 * k);
+                    let p = Vec3::<Body>::new(0.0, 0.0, -lift.columns.get(at, 2 * k + 1));
+                    let f = component(k, c, flow.v_o_air + w.cross(&p));
+                    force += f;
+                    moment += p.cross(&f);
+                }
+            }
+            Some(t) => {
+                // The table's C_N along the crossing air at the centre of mass's flow.
+                let cross = (u.x() * u.x() + u.y() * u.y()).sqrt();
+                if cross > 0.0 {
+                    let alpha = cross.atan2(u.z());
+                    let cn = t.cn.at(flow.mach, alpha);
+                    let s = k_all * speed * speed * cn / cross;
+                    let f = Vec3::<Body>::new(s * u.x(), s * u.y(), 0.0);
+                    let p = Vec3::<Body>::new(0.0, 0.0, -t.cp_station_m.at(flow.mach, alpha));
+                    force += f;
+                    moment += p.cross(&f);
+                }
+                // The rotation's part: each component's force in its own flow less in the
+                // centre of mass's (zero without rotation).
+                for k in 0..lift.kinds.len() {
+                    let c = lift.columns.get(at, 2 * k);
+                    let p = Vec3::<Body>::new(0.0, 0.0, -lift.columns.get(at, 2 * k + 1));
+                    let f = component(k, c, flow.v_o_air + w.cross(&p)) - component(k, c, u);
+                    force += f;
+                    moment += p.cross(&f);
+                }
+            }
+        }
+        if lift.roll {
+            let d = self.reference_length_m;
+            let c = 2 * lift.kinds.len();
+            let (c_l0, c_lp) = (lift.columns.get(at, c), lift.columns.get(at, c + 1));
+            let mz = 0.5 * rho * speed * area * d * c_l0 * u.z() + 0.25 * rho * speed * area * d * d * c_lp * w.z();
+            moment += Vec3::new(0.0, 0.0, mz);
+        }
+        Loads { force, moment }
+    }
+
     /// Checks the numbers.
     pub fn validate(&self) -> Result<(), AeroError> {
         let bad = |field: &str, reason: &str| Err(AeroError::Invalid { field: field.into(), reason: reason.into() });
@@ -182,67 +456,18 @@ impl Aerodynamics {
         if !(self.reference_length_m > 0.0 && self.reference_length_m.is_finite()) {
             return bad("reference_length_m", "must be positive");
         }
-        for s in &self.surfaces {
-            if !s.station_m.is_finite() {
-                return bad("surfaces.station_m", "must be finite");
-            }
+        if self
+            .lift
+            .columns
+            .mach()
+            .iter()
+            .any(|&m| (0..self.lift.columns.cols()).any(|c| !self.lift.columns.at(m, c).is_finite()))
+        {
+            return bad("surfaces", "coefficients and stations must be finite");
         }
         if !(self.max_mach > 0.0) {
             return bad("max_mach", "must be positive");
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The value by bisection over the whole table, as `at` computed it before its index and
-    /// its slopes (with the slope's rounding as `at` has it).
-    fn bisected(t: &MachTable, m: f64) -> f64 {
-        let (x, y) = (&t.mach, &t.value);
-        if m <= x[0] {
-            return y[0];
-        }
-        if m >= x[x.len() - 1] {
-            return y[x.len() - 1];
-        }
-        let i = x.partition_point(|&xi| xi <= m) - 1;
-        y[i] + (m - x[i]) * ((y[i + 1] - y[i]) / (x[i + 1] - x[i]))
-    }
-
-    /// The indexed lookup finds the bisection's interval, so the same value bit for bit (with
-    /// the interval's slope taken once), on
-    /// uneven grids (steps from 1e-9 to 0.5), at every knot, a hair either side of it, and at
-    /// 10⁴ points in between; beyond the ends it holds the end values; NaN gives NaN.
-    #[test]
-    fn analytic_indexed_lookup_is_the_bisection() {
-        let grids: Vec<Vec<f64>> = vec![
-            vec![0.0, 1.0],
-            vec![0.3, 0.31, 0.5, 0.5 + 1e-9, 2.0, 2.5, 5.0],
-            (0..=40)
-                .map(|i| f64::from(i) / 50.0)
-                .chain([1.1 - 1e-9])
-                .chain((220..=260).map(|i| f64::from(i) / 200.0))
-                .chain((66..=100).map(|i| f64::from(i) / 50.0))
-                .collect(),
-            (0..200).map(|i| (f64::from(i) * 0.37).sin().abs() + f64::from(i)).collect(),
-        ];
-        for g in grids {
-            let v: Vec<f64> = g.iter().map(|m| (3.0 * m).cos() + m * m).collect();
-            let t = MachTable::new("t", g.clone(), v).unwrap();
-            let (lo, hi) = (g[0], g[g.len() - 1]);
-            let mut probes: Vec<f64> = Vec::new();
-            for &k in &g {
-                probes.extend([k, k.next_up(), k.next_down()]);
-            }
-            probes.extend((0..10_000).map(|i| lo - 0.1 + (hi - lo + 0.2) * f64::from(i) / 9_999.0));
-            for m in probes {
-                assert_eq!(t.at(m).to_bits(), bisected(&t, m).to_bits(), "at Mach {m:e}");
-            }
-            assert!(t.at(f64::NAN).is_nan());
-        }
-        assert_eq!(MachTable::constant(0.7).at(3.0), 0.7);
     }
 }

@@ -18,27 +18,26 @@ impl Airframe {
         let mut out = Vec::new();
         for (i, p) in self.components().iter().enumerate() {
             match &p.component {
-                Component::NoseCone(n) => out.push(LiftSurface {
-                    name: format!("nose cone (components[{i}])"),
+                Component::NoseCone(n) => out.push(LiftSurface::slope(
+                    format!("nose cone (components[{i}])"),
                     // CNα = 2 A_base/A_ref (Barrowman 1967, ch. 3; Niskanen 2013, ch. 3).
-                    cn_alpha: MachTable::constant(2.0 * PI * n.base_radius_m.powi(2) / a_ref),
-                    station_m: p.station_m + nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
-                }),
+                    MachTable::constant(2.0 * PI * n.base_radius_m.powi(2) / a_ref),
+                    p.station_m + nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
+                )),
                 Component::Transition(t) if t.fore_radius_m != t.aft_radius_m => {
-                    out.push(LiftSurface {
-                        name: format!("transition (components[{i}])"),
-                        // CNα = 2 (A_aft − A_fore)/A_ref (Barrowman 1967, ch. 3                        // frustum; Niskanen 2013, ch. 3).
-                        cn_alpha: MachTable::constant(
-                            2.0 * PI * (t.aft_radius_m.powi(2) - t.fore_radius_m.powi(2)) / a_ref,
-                        ),
-                        station_m: p.station_m + transition_cp_from_fore_m(t),
-                    })
+                    out.push(LiftSurface::slope(
+                        format!("transition (components[{i}])"),
+                        // CNα = 2 (A_aft − A_fore)/A_ref (Barrowman 1967, ch. 3; Niskanen 2013,
+                        // ch. 3).
+                        MachTable::constant(2.0 * PI * (t.aft_radius_m.powi(2) - t.fore_radius_m.powi(2)) / a_ref),
+                        p.station_m + transition_cp_from_fore_m(t),
+                    ))
                 }
-                Component::FinSet(f) => out.push(LiftSurface {
-                    name: format!("fin set (components[{i}])"),
-                    cn_alpha: fin_lift_table(f, a_ref),
-                    station_m: p.station_m + fin_cp_from_root_le_m(f),
-                }),
+                Component::FinSet(f) => out.push(LiftSurface::slope(
+                    format!("fin set (components[{i}])"),
+                    fin_lift_table(f, a_ref),
+                    p.station_m + fin_cp_from_root_le_m(f),
+                )),
                 _ => {}
             }
         }
@@ -83,8 +82,9 @@ impl Airframe {
 /// The centre of pressure of lift surfaces at Mach `mach`: Σ CNα s / Σ CNα, m aft of the nose
 /// tip (Barrowman 1967, ch. 3); `None` when the slopes sum to zero.
 pub fn cp_station_m(surfaces: &[LiftSurface], mach: f64) -> Option<f64> {
-    let (sum, moment) =
-        surfaces.iter().fold((0.0, 0.0), |(s, m), l| (s + l.cn_alpha.at(mach), m + l.cn_alpha.at(mach) * l.station_m));
+    let (sum, moment) = surfaces
+        .iter()
+        .fold((0.0, 0.0), |(s, m), l| (s + l.cn_alpha.at(mach), m + l.cn_alpha.at(mach) * l.station_m.at(mach)));
     (sum != 0.0 && sum.is_finite()).then(|| moment / sum)
 }
 

@@ -15,6 +15,7 @@ mod planform;
 mod tests;
 
 pub use crate::aero::rocketpy::{cp_station_m, fin_set_cn_alpha, rocketpy_beta, FinInterference};
+pub(crate) use nose::nose_radius_and_slope;
 pub use nose::{nose_cp_from_tip_m, nose_volume_fraction, radius_at, NoseShape};
 pub use planform::{AreaMoments, PlanformAero};
 

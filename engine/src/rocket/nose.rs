@@ -101,7 +101,7 @@ fn haack_radius(r: f64, u: f64, c: f64) -> f64 {
 /// of the Haack, power-series and elliptical profiles is infinite or undefined (0/0): the
 /// quadrature never samples x = 0, and the search for a thick wall's opening takes the
 /// non-finite gap there as closed.
-pub(super) fn nose_radius_and_slope(shape: NoseShape, length: f64, base_radius: f64, x: f64) -> (f64, f64) {
+pub(crate) fn nose_radius_and_slope(shape: NoseShape, length: f64, base_radius: f64, x: f64) -> (f64, f64) {
     let (l, r) = (length, base_radius);
     let u = x / l;
     match shape {

@@ -40,6 +40,9 @@ pub(super) struct Ctx<'a> {
     /// Each motor's nozzle gyration tensor S_k = (r_e²/4) diag(1, 1, 2) + |n|² 1 − n nᵀ about
     /// the nose tip (spec: T21), constant through the flight.
     pub(super) nozzle_gyration: Vec<Mat3<Body>>,
+    /// The burning motors' nozzle exit area, m² (set with the interval): the part of the base
+    /// that has no base drag under power.
+    pub(super) exit_area_m2: f64,
     /// The last derivative's (t, y) and sample: the integrator's last stage is at the step's
     /// end, so the step-end sample and event probes there reuse it. Boxed and written in
     /// place: moving a sample at every evaluation cost 6% of a flight.
@@ -107,7 +110,120 @@ pub(super) fn quat_of(y: &State) -> Attitude {
     )))
 }
 
-impl<'a> Ctx<'a> {
+/// A force term's contribution: a force in body axes and its moment about the nose tip O.
+#[derive(Clone, Copy, Debug)]
+struct Wrench {
+    force: Vec3<Body>,
+    moment: Vec3<Body>,
+}
+
+/// The weight: normal gravity and the Coriolis force −2m Ω×v at the centre of mass (spec: W),
+/// in L and in body axes.
+#[inline]
+fn weight(g: Vec3<Launch>, omega_e: Vec3<Launch>, m: f64, v_cm: Vec3<Launch>) -> Vec3<Launch> {
+    g * m - omega_e.cross(&v_cm) * (2.0 * m)
+}
+
+/// The motors' terms of the equations (spec: T03, T04, the thrust moment M_T and the jet's
+/// Σ ṁ_k S_k), summed over the burning motors.
+struct Propulsion {
+    thrust_n: f64,
+    t03: Vec3<Body>,
+    t04: Vec3<Body>,
+    thrust_moment: Vec3<Body>,
+    jet: Mat3<Body>,
+}
+
+impl Ctx<'_> {
+    /// The motors' terms at t, with the mass state `ms` and each burning motor's (ṁ_k, m̈_k)
+    /// in `rates` (spec: T03, T04; Measured thrust curves and the internal-momentum terms).
+    #[inline]
+    fn propulsion(
+        &self,
+        t: f64,
+        ms: &crate::vehicle::MassState,
+        rates: &[(f64, f64); 4],
+        pressure_pa: f64,
+    ) -> Propulsion {
+        let veh = &self.sim.vehicle;
+        let (m, r) = (ms.p.m_kg, ms.p.r);
+        let mut thrust = 0.0;
+        let mut sum_mdot_nr = Vec3::<Body>::zeros();
+        let mut sum_mddot_nr = Vec3::<Body>::zeros();
+        let mut sum_mdot_s = Mat3::<Body>::zeros();
+        let mut m_t = Vec3::<Body>::zeros();
+        // With no motor burning every one of these terms is zero (the mass properties are
+        // fixed): the loop and the sums below are skipped.
+        let motors: &[crate::vehicle::MotorMount] = if self.any_burning { &veh.motors } else { &[] };
+        for (k, mm) in motors.iter().enumerate() {
+            if !self.burning[k] {
+                continue;
+            }
+            let tk = mm.motor.thrust_while_burning_n(motor_time(mm, t, true), pressure_pa);
+            thrust += tk;
+            let n = mm.nozzle();
+            m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
+            if ms.mdot != 0.0 {
+                let (mdot_k, mddot_k) = match rates.get(k) {
+                    Some(r) => *r,
+                    None => veh.motor_rates(k, t, self.interval, true),
+                };
+                let nr = n - r;
+                sum_mdot_nr += nr * mdot_k;
+                sum_mddot_nr += nr * mddot_k;
+                sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
+            }
+        }
+        let thrust_b = Vec3::<Body>::new(0.0, 0.0, thrust);
+        Propulsion {
+            thrust_n: thrust,
+            t03: sum_mdot_nr * 2.0 - ms.r_dot * (2.0 * m),
+            t04: thrust_b - ms.r_ddot * m - ms.r_dot * (2.0 * ms.mdot) + sum_mddot_nr,
+            thrust_moment: m_t,
+            jet: sum_mdot_s,
+        }
+    }
+
+    /// The aerodynamic force and moment about O (spec: Aerodynamics in flight), from the one
+    /// loads call of `aero`, at the flow of the nose tip and the centre of mass.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn aerodynamics(
+        &self,
+        t: f64,
+        v_o_air: Vec3<Body>,
+        v_air_b: Vec3<Body>,
+        w: Vec3<Body>,
+        speed: f64,
+        mach: f64,
+        air: &crate::atmosphere::Air,
+    ) -> Result<Wrench, SimError> {
+        let aero = &self.sim.vehicle.aero;
+        if aero.out_of_range(mach) {
+            return Err(SimError::Aero { mach, t_s: t });
+        }
+        let full_base = self.sim.settings.full_base_drag_under_power;
+        let flow = crate::aero::Flow {
+            v_o_air,
+            v_cm_air: v_air_b,
+            omega: w,
+            speed_m_s: speed,
+            mach,
+            rho_kg_m3: air.density_kg_m3,
+            viscosity_pa_s: air.dynamic_viscosity_pa_s,
+            powered: self.any_burning && !full_base,
+            exit_area_m2: if full_base { 0.0 } else { self.exit_area_m2 },
+        };
+        let l = if self.brakes_deployed {
+            // Deployed air brakes replace or add to the rocket's drag area (crate::brakes).
+            let brakes = |cd_a: f64| crate::brakes::drag_area_m2(&self.sim.air_brakes, &self.brake_levels, mach, cd_a);
+            aero.loads_with(&flow, Some(&brakes))
+        } else {
+            aero.loads(&flow)
+        };
+        Ok(Wrench { force: l.force, moment: l.moment })
+    }
+
     /// The derivative and the sample at (t, y).
     pub(super) fn eval(&self, t: f64, y: &State) -> Result<Eval, SimError> {
         let mut dy = [0.0; N];
@@ -120,6 +236,10 @@ impl<'a> Ctx<'a> {
     /// returns the net force along the rail on the pad and the rail (T20·z_B − μ|T20_⊥|, N),
     /// zero otherwise. The inner stages of a step need no sample: without it the compiler drops
     /// what only the sample uses.
+    ///
+    /// The equations are the sum of their force terms (spec: T20, T21): the weight, the
+    /// aerodynamic loads (or, under a canopy, the canopy's drag) and the motors' terms, then the
+    /// rigid body's rotation terms, in each phase's constraint.
     #[inline]
     pub(super) fn eval_into<const SAMPLE: bool>(
         &self,
@@ -145,7 +265,7 @@ impl<'a> Ctx<'a> {
                 .air_and_inverse_sound_speed(h_asl)
                 .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
             let wind = sim.env.wind.at(h_asl);
-            let w_l = local.gravity * m - earth.rotation().cross(&v_o) * (2.0 * m);
+            let w_l = weight(local.gravity, earth.rotation(), m, v_o);
             let v_rel = v_o - wind;
             let drag = v_rel * (-0.5 * air.density_kg_m3 * self.chutes.cd_s_m2 * v_rel.norm());
             let a = (w_l + drag) * (1.0 / m);
@@ -194,14 +314,12 @@ impl<'a> Ctx<'a> {
         let rho = air.density_kg_m3;
         let q_pa = 0.5 * rho * speed * speed;
 
-        // Gravity and Coriolis at the centre of mass (spec: W).
-        let g = local.gravity;
-        let omega_e = earth.rotation();
-        let w_l = g * m - omega_e.cross(&v_cm) * (2.0 * m);
+        // The weight at the centre of mass.
+        let w_l = weight(local.gravity, earth.rotation(), m, v_cm);
         let w_b = rm.apply_inverse(&w_l);
 
         let mut dy = [0.0; N];
-        let mut aero_b: Vec3<Body>;
+        let aero_b: Vec3<Body>;
         let mut thrust = 0.0;
         let mut a_o_l = Vec3::<Launch>::zeros();
         let mut omega_dot = Vec3::<Body>::zeros();
@@ -222,77 +340,13 @@ impl<'a> Ctx<'a> {
             dy[4] = a.y();
             dy[5] = a.z();
         } else {
-            let aero = &veh.aero;
-            let area = aero.reference_area_m2;
-            if mach > aero.max_mach && !aero.surfaces.is_empty() {
-                return Err(SimError::Aero { mach, t_s: t });
-            }
-            // Axial force from the whole rocket's drag: −q A C_A cos α z_B, written
-            // −½ρ A C_A V u_z so that it opposes the axial flow from either end and vanishes
-            // broadside (ADR 0002).
-            let powered = self.any_burning && !sim.settings.full_base_drag_under_power;
-            let cd = if powered { aero.drag.power_on.at(mach) } else { aero.drag.power_off.at(mach) };
-            aero_b = if self.brakes_deployed {
-                // Deployed air brakes replace or add to the rocket's drag area (crate::brakes).
-                let cd_a = crate::brakes::drag_area_m2(&sim.air_brakes, &self.brake_levels, mach, area * cd);
-                Vec3::new(0.0, 0.0, -0.5 * rho * cd_a * speed * v_air_b.z())
-            } else {
-                Vec3::new(0.0, 0.0, -0.5 * rho * area * cd * speed * v_air_b.z())
-            };
-            let mut moment_b = Vec3::<Body>::zeros();
-            // Normal force component by component, each in its own local flow
-            // v_O − wind + ω × p_i, as C_Nα sin α along the crossflow (spec; Niskanen 2013
-            // eq. 3.16–3.17): −½ρ A C_Nα |v_i| v_⊥.
-            if !aero.surfaces.is_empty() {
-                let v_o_air = rm.apply_inverse(&(v_o - wind));
-                for surf in &aero.surfaces {
-                    let p = Vec3::<Body>::new(0.0, 0.0, -surf.station_m);
-                    let v_i = v_o_air + w.cross(&p);
-                    let k = -0.5 * rho * area * surf.cn_alpha.at(mach) * v_i.norm();
-                    let f = Vec3::<Body>::new(k * v_i.x(), k * v_i.y(), 0.0);
-                    aero_b += f;
-                    moment_b += p.cross(&f);
-                }
-            }
-            // Roll forcing and damping (spec: Roll): ½ρ V A d C_l0 u_z + ρ V A d² C_lp p / 4.
-            if let Some(roll) = &aero.roll {
-                let d = aero.reference_length_m;
-                let mz = 0.5 * rho * speed * area * d * roll.c_l0 * v_air_b.z()
-                    + 0.25 * rho * speed * area * d * d * roll.c_lp * w.z();
-                moment_b += Vec3::new(0.0, 0.0, mz);
-            }
-
-            // Thrust and the mass terms (spec: T03, T04, T20, T21).
-            let mut sum_mdot_nr = Vec3::<Body>::zeros();
-            let mut sum_mddot_nr = Vec3::<Body>::zeros();
-            let mut sum_mdot_s = Mat3::<Body>::zeros();
-            let mut m_t = Vec3::<Body>::zeros();
-            // With no motor burning every one of these terms is zero (the mass properties are
-            // fixed): the loop and the sums below are skipped.
-            let motors: &[crate::vehicle::MotorMount] = if self.any_burning { &veh.motors } else { &[] };
-            for (k, mm) in motors.iter().enumerate() {
-                if !self.burning[k] {
-                    continue;
-                }
-                let tk = mm.motor.thrust_while_burning_n(motor_time(mm, t, true), air.pressure_pa);
-                thrust += tk;
-                let n = mm.nozzle();
-                m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
-                if ms.mdot != 0.0 {
-                    let (mdot_k, mddot_k) = match rates.get(k) {
-                        Some(r) => *r,
-                        None => veh.motor_rates(k, t, self.interval, true),
-                    };
-                    let nr = n - r;
-                    sum_mdot_nr += nr * mdot_k;
-                    sum_mddot_nr += nr * mddot_k;
-                    sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
-                }
-            }
+            let v_o_air = rm.apply_inverse(&(v_o - wind));
+            let aero = self.aerodynamics(t, v_o_air, v_air_b, w, speed, mach, &air)?;
+            aero_b = aero.force;
+            let moment_b = aero.moment;
+            let prop = self.propulsion(t, &ms, &rates, air.pressure_pa);
+            thrust = prop.thrust_n;
             let burning = self.any_burning;
-            let thrust_b = Vec3::<Body>::new(0.0, 0.0, thrust);
-            let t03 = sum_mdot_nr * 2.0 - ms.r_dot * (2.0 * m);
-            let t04 = thrust_b - ms.r_ddot * m - ms.r_dot * (2.0 * ms.mdot) + sum_mddot_nr;
 
             match self.phase {
                 Phase::Free => {
@@ -300,12 +354,12 @@ impl<'a> Ctx<'a> {
                     let i_o = ms.p.i_o;
                     let (t20, t21) = if burning {
                         (
-                            -w.cross(&w.cross(&mr)) + w.cross(&t03) + t04 + w_b + aero_b,
+                            -w.cross(&w.cross(&mr)) + w.cross(&prop.t03) + prop.t04 + w_b + aero_b,
                             -w.cross(&i_o.apply(&w))
-                                + (sum_mdot_s - ms.i_o_dot).apply(&w)
+                                + (prop.jet - ms.i_o_dot).apply(&w)
                                 + r.cross(&w_b)
                                 + moment_b
-                                + m_t,
+                                + prop.thrust_moment,
                         )
                     } else {
                         // T03, T04, the mass-flow terms and the thrust moment are zero.
@@ -340,7 +394,7 @@ impl<'a> Ctx<'a> {
                 Phase::Rail | Phase::Pad => {
                     // With ω = 0, T20 = T04 + W + A; the rail takes the part across the axis
                     // and Coulomb friction μ|T20_⊥| opposes the motion (spec: Phases).
-                    let t20 = t04 + w_b + aero_b;
+                    let t20 = prop.t04 + w_b + aero_b;
                     let along = t20.z();
                     let across = (t20.x() * t20.x() + t20.y() * t20.y()).sqrt();
                     rail_force_n = along - sim.rail.friction * across;
@@ -473,6 +527,7 @@ mod tests {
             dry: sim.vehicle.dry_moments(),
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),
+            exit_area_m2: 0.0,
             last: None,
             brake_levels: vec![0.0; sim.air_brakes.len()],
             brakes_deployed: false,

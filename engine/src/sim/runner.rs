@@ -99,6 +99,7 @@ impl<'a> Runner<'a> {
             dry: sim.vehicle.dry_moments(),
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),
+            exit_area_m2: 0.0,
             last: None,
             brake_levels: vec![0.0; sim.air_brakes.len()],
             brakes_deployed: false,
@@ -140,6 +141,13 @@ impl<'a> Runner<'a> {
             *l = b.level_at(ta);
         }
         self.ctx.brakes_deployed = self.ctx.brake_levels.iter().any(|&l| l > 0.0);
+        self.ctx.exit_area_m2 = veh
+            .motors
+            .iter()
+            .zip(&self.ctx.burning)
+            .filter(|(_, b)| **b)
+            .map(|(mm, _)| core::f64::consts::PI * mm.motor.nozzle_exit_radius_m.powi(2))
+            .sum();
         self.ctx.fixed_mass =
             if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
         self.ctx.fixed_ic_inv = self.ctx.fixed_mass.and_then(|p| (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m.try_inverse());

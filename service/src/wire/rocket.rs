@@ -6,7 +6,9 @@
 //! enum, so that code building a description names the fields it sets and takes the rest from
 //! `Default`.
 
-use hpr_engine::aero::{Aerodynamics, Drag, MachTable};
+use hpr_engine::aero::{
+    computed_lift, Aerodynamics, BuildOptions, Drag, DragBuildup, Lift, MachAlphaTable, MachTable, NormalTable,
+};
 use hpr_engine::frames::Mat3;
 use hpr_engine::rocket::{self, Airframe, MassOverride, PartMass, Placed};
 use serde::{Deserialize, Serialize};
@@ -837,45 +839,67 @@ impl RocketSpec {
         let p = "rocket.aerodynamics";
         positive(&format!("{p}.drag_factor"), a.drag_factor)?;
         positive(&format!("{p}.normal_force_factor"), a.normal_force_factor)?;
-        let (power_off, power_on) = match (&a.power_off_drag, &a.power_on_drag) {
+        let opts = BuildOptions {
+            reference_diameter_m: d_ref,
+            body_lift: a.body_lift,
+            perfect_finish: a.perfect_finish,
+            drag_factor: a.drag_factor,
+            normal_force_factor: a.normal_force_factor,
+        };
+        let components = airframe.components();
+        let drag = match (&a.power_off_drag, &a.power_on_drag) {
             (Some(off), on) => {
                 let power_off = cd_table(&format!("{p}.power_off_drag"), off, a.drag_factor)?;
                 let power_on = match on {
                     Some(cd) => cd_table(&format!("{p}.power_on_drag"), cd, a.drag_factor)?,
                     None => power_off.clone(),
                 };
-                (power_off, power_on)
+                Drag::Declared { power_off: power_off.scaled(a.drag_factor), power_on: power_on.scaled(a.drag_factor) }
             }
             (None, Some(_)) => return Err(err(format!("{p}.power_on_drag"), "needs power_off_drag as well")),
-            (None, None) => {
-                return Err(err(
-                    format!("{p}.power_off_drag"),
-                    "computed drag is not available yet: give a drag coefficient or table",
-                ))
-            }
+            (None, None) => Drag::Computed(Box::new(DragBuildup::new(components, &opts))),
         };
-        let tube_fins = r.components.iter().position(|c| matches!(c, ComponentSpec::TubeFinSet(_)));
-        if let (Some(i), NormalForceSpec::Computed | NormalForceSpec::Rocketpy) = (tube_fins, &a.normal_force) {
-            return Err(err(
-                format!("rocket.components[{i}]"),
-                "tube fins have no normal-force model under `rocketpy` (RocketPy has none)",
-            ));
-        }
-        let (surfaces, roll) = match &a.normal_force {
-            NormalForceSpec::Computed | NormalForceSpec::Rocketpy => {
-                (airframe.lift_surfaces(area), airframe.roll(area, d_ref))
+        let lift = match &a.normal_force {
+            NormalForceSpec::Computed => computed_lift(components, &opts),
+            NormalForceSpec::Rocketpy => {
+                if let Some(i) = r.components.iter().position(|c| matches!(c, ComponentSpec::TubeFinSet(_))) {
+                    return Err(err(
+                        format!("rocket.components[{i}]"),
+                        "tube fins have no normal-force model under `rocketpy` (RocketPy has none)",
+                    ));
+                }
+                let k = a.normal_force_factor;
+                let mut surfaces = airframe.lift_surfaces(area);
+                for s in &mut surfaces {
+                    s.cn_alpha = s.cn_alpha.scaled(k);
+                }
+                Lift::from_surfaces(surfaces, airframe.roll(area, d_ref))
             }
-            NormalForceSpec::None => (Vec::new(), None),
-            NormalForceSpec::Table(_) => {
-                return Err(err(format!("{p}.normal_force"), "a declared normal-force table is not available yet"))
+            NormalForceSpec::None => Lift::none(),
+            NormalForceSpec::Table(t) => {
+                let path = format!("{p}.normal_force.table");
+                let alpha: Vec<f64> = t.alpha_deg.iter().map(|a| a.to_radians()).collect();
+                let table_err = |e: hpr_engine::aero::AeroError| {
+                    err(&path, e.to_string().split_once(": ").map_or(e.to_string(), |x| x.1.to_string()))
+                };
+                if t.alpha_deg.first() != Some(&0.0) {
+                    return Err(err(format!("{path}.alpha_deg"), "must start at 0"));
+                }
+                let k = a.normal_force_factor;
+                let cn_rows: Vec<Vec<f64>> = t.cn.iter().map(|r| r.iter().map(|v| v * k).collect()).collect();
+                let cn = MachAlphaTable::new(&path, t.mach.clone(), alpha.clone(), &cn_rows).map_err(table_err)?;
+                let cp = MachAlphaTable::new(&path, t.mach.clone(), alpha, &t.cp_station_m).map_err(table_err)?;
+                // The components still give the rotation's part of the force (the damping).
+                let mut lift = computed_lift(components, &opts);
+                lift.table = Some(NormalTable { cn, cp_station_m: cp });
+                lift
             }
         };
         let aero = Aerodynamics {
             reference_area_m2: area,
             reference_length_m: d_ref,
-            drag: Drag { power_off, power_on },
-            surfaces,
-            roll,
+            drag,
+            lift,
             max_mach: rocket::LIFT_TABLE_MAX_MACH,
         };
         Ok((airframe, aero))
