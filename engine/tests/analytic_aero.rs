@@ -174,7 +174,7 @@ fn analytic_computed_canted_fins_spin_to_the_balance() {
 /// A → 0 (4/3 of the theory) and falls towards it as the span grows; strip theory with the
 /// two-dimensional slope 2π (Niskanen 2013, eq. 3.71, which OpenRocket flies) gives −π/6
 /// whatever A: 10.6 times the theory at A = 0.5 and 2.7 times at A = 2. Measured: hpr 1.10 and
-/// 0.98 of it; the bounds [1.0, 1.2] and [0.9, 1.1], OpenRocket's beyond 8 and 2.5 (ADR 0018).
+/// 0.98 of it; the bounds [1.0, 1.2] and [0.9, 1.1], OpenRocket's beyond 8 and 2.5 (ADR 0021).
 #[test]
 fn analytic_roll_damping_against_slender_wing_theory() {
     for (aspect, hpr_range, or_floor) in [(0.5, 1.0..1.2, 8.0), (2.0, 0.9..1.1, 2.5)] {

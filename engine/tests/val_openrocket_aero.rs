@@ -310,3 +310,67 @@ fn val_openrocket_subsonic_coefficients_within_the_bars() {
     }
     eprintln!("worst: C_Nα {:.2} %, CP {:.2} %, C_D {:.2} %", 100.0 * worst[0], 100.0 * worst[1], 100.0 * worst[2]);
 }
+
+/// Roll forcing and damping of every canted fin set against OpenRocket's, subsonic: the two
+/// codes share the strip decomposition and differ exactly in two factors (ADR 0021). Forcing:
+/// hpr's slender-body interference K_f where OpenRocket takes the angle-of-attack interference
+/// 1 + r/(s + r), so hpr/OpenRocket = K_f/(1 + r/(s + r)). Damping: hpr's strips carry the fin's
+/// own slope per unit area (C_Nα)₁ A_ref/A_f with Barrowman's K_d, OpenRocket's the 2-D 2π/β
+/// with none, so hpr/OpenRocket = K_d (C_Nα)₁ A_ref/(A_f 2π/β). The ratios are checked at every
+/// Mach number to 0.8, the forcing's to 1 % (OpenRocket takes the mean aerodynamic chord's
+/// span from 48 strips of the outline it stores, a hair off the root) and the damping's to 4 %
+/// (its ∫c ρ² dρ is a 48-point rectangle rule counting both end strips whole, an error of order
+/// 1/47), and printed: on these designs forcing is 17–34 % and damping 25–68 % below
+/// OpenRocket's.
+#[test]
+fn val_openrocket_roll_differs_by_the_argued_factors() {
+    use hpr_engine::aero::fins::{fin_roll, FinAero};
+    let air = ReportAir::default();
+    let mut seen = 0;
+    for (name, d) in designs() {
+        let Ok(comps) = components(&d) else { continue };
+        let d_ref = num(&d["reference"], "ref_length_m");
+        let a_ref = core::f64::consts::PI * 0.25 * d_ref * d_ref;
+        let fin_sets: Vec<&FinSet> = comps
+            .iter()
+            .filter_map(|p| match &p.component {
+                Component::FinSet(f) => Some(f),
+                _ => None,
+            })
+            .collect();
+        for row in d["roll"].as_array().unwrap() {
+            let (mach, p) = (num(row, "mach"), num(row, "roll_rate_radps"));
+            if mach > 0.8 || p == 0.0 {
+                continue;
+            }
+            let v = mach * air.sound_speed_m_s;
+            for (k, theirs) in row["fin_sets"].as_array().unwrap().iter().enumerate() {
+                let f = fin_sets[k];
+                if f.cant_rad == 0.0 {
+                    continue;
+                }
+                let fa = FinAero::new(f);
+                let (c_l0, c_lp) = fin_roll(f, &fa, a_ref, d_ref, mach);
+                let damping = -c_lp * p * d_ref / (2.0 * v);
+                let pl = &fa.planform;
+                let tau = (pl.span_m + f.body_radius_m) / f.body_radius_m;
+                let (_, k_f, k_d) =
+                    hpr_engine::aero::rocketpy::interference_factors(tau, pl.tip_chord_m / pl.root_chord_m);
+                let beta = (1.0 - mach * mach).sqrt();
+                let forcing_expected = k_f / (1.0 + 1.0 / tau);
+                let damping_expected =
+                    k_d * fa.cn_alpha_1(a_ref, mach) * a_ref / (pl.area_m2 * 2.0 * core::f64::consts::PI / beta);
+                let fr = c_l0 / num(theirs, "c_roll_forcing");
+                let dr = damping / num(theirs, "c_roll_damping");
+                eprintln!(
+                    "{name} {} M {mach}: forcing hpr/OpenRocket {fr:.4} (expected {forcing_expected:.4}), damping {dr:.4} (expected {damping_expected:.4})",
+                    theirs["name"]
+                );
+                assert!((fr / forcing_expected - 1.0).abs() < 0.01, "{name}: forcing ratio {fr} vs {forcing_expected}");
+                assert!((dr / damping_expected - 1.0).abs() < 0.04, "{name}: damping ratio {dr} vs {damping_expected}");
+                seen += 1;
+            }
+        }
+    }
+    assert!(seen > 0, "no canted fin set in the designs");
+}

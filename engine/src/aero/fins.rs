@@ -204,7 +204,7 @@ pub fn roll_position_matrix(count: u32, roll_rad: f64) -> Option<[f64; 3]> {
 /// length: each canted fin's normal force q A (C_Nα)₁ δ at the mean aerodynamic chord with
 /// Barrowman's roll-forcing interference K_f; the damping by strip theory with the fin's own
 /// slope per unit area and the roll-damping interference K_d, C_lp = −2 K_d n (C_Nα)₁ cos δ
-/// ∫c ρ² dρ/(A_f d²) (Barrowman 1967, the roll chapter, after Adams & Dugan 1952; ADR 0015 on
+/// ∫c ρ² dρ/(A_f d²) (Barrowman 1967, the roll chapter, after Adams & Dugan 1952; ADR 0021 on
 /// why not OpenRocket's).
 pub fn fin_roll(f: &FinSet, fa: &FinAero, a_ref: f64, d_ref: f64, mach: f64) -> (f64, f64) {
     let p = &fa.planform;

@@ -191,7 +191,7 @@ impl FinGeometry {
 /// forcing and damping, from the slender-body theory of Adams & Dugan 1952, NACA Report 1088),
 /// in terms of τ = (s + r)/r and the taper λ = b/a, as restated in RocketPy 1.13.0's technical
 /// documentation (roll equations): (K, K_f, K_d).
-pub(crate) fn interference_factors(tau: f64, lambda: f64) -> (f64, f64, f64) {
+pub fn interference_factors(tau: f64, lambda: f64) -> (f64, f64, f64) {
     let k_lift = 1.0 + 1.0 / tau;
     let k_roll_damping = 1.0
         + ((tau - lambda) / tau - (1.0 - lambda) / (tau - 1.0) * tau.ln())
