@@ -854,7 +854,7 @@ impl RocketSpec {
                     Some(cd) => cd_table(&format!("{p}.power_on_drag"), cd, a.drag_factor)?,
                     None => power_off.clone(),
                 };
-                Drag::Declared { power_off: power_off.scaled(a.drag_factor), power_on: power_on.scaled(a.drag_factor) }
+                Drag::Declared { power_off, power_on }
             }
             (None, Some(_)) => return Err(err(format!("{p}.power_on_drag"), "needs power_off_drag as well")),
             (None, None) => Drag::Computed(Box::new(DragBuildup::new(components, &opts))),
