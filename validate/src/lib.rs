@@ -10,6 +10,9 @@
 #![warn(missing_docs)]
 
 pub mod measure;
+pub mod openrocket;
+pub mod openrocket_compare;
+pub mod openrocket_report;
 pub mod real;
 pub mod report;
 pub mod rocketpy;

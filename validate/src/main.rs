@@ -12,6 +12,10 @@
 //! `hpr-validate real-flights --cases DIR [--json | --markdown] [--computed-drag]` puts hpr's
 //! apogee beside RocketPy's and the measured one for every case with a measured apogee
 //! (`docs/real-flights.md`).
+//!
+//! `hpr-validate openrocket --cases DIR [--json | --markdown]` builds every OpenRocket design in
+//! DIR/aero, puts hpr's coefficients beside OpenRocket's at every row of its table and flies its
+//! calm flight (motors from DIR/motors); the exit code is 1 when a bar of issue 10 fails.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -20,7 +24,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use hpr_validate::real::{self, DragSource};
-use hpr_validate::report;
+use hpr_validate::{openrocket_report, report};
 
 #[derive(Parser)]
 #[command(name = "hpr-validate", about = "Whole flights of hpr against reference codes")]
@@ -61,6 +65,18 @@ enum Command {
         /// Also fly hpr on its own drag computed from the geometry (`"drag": "computed"` rows).
         #[arg(long)]
         computed_drag: bool,
+    },
+    /// Compare hpr with OpenRocket 23.09 on its example designs: coefficients and calm flights.
+    Openrocket {
+        /// The OpenRocket reference folder (holding aero/, flights/ and motors/).
+        #[arg(long)]
+        cases: PathBuf,
+        /// One JSON object a line: per design, Mach and α, and per flight.
+        #[arg(long, conflicts_with = "markdown")]
+        json: bool,
+        /// The Markdown of docs/validation-openrocket.md.
+        #[arg(long)]
+        markdown: bool,
     },
 }
 
@@ -129,6 +145,23 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
             out.flush()?;
             anyhow::ensure!(failures.is_empty(), "{} cases could not be flown", failures.len());
             Ok(true)
+        }
+        Command::Openrocket { cases, json, markdown } => {
+            let all = hpr_validate::openrocket_compare::run_dir(&cases)
+                .with_context(|| format!("comparing the designs in {}", cases.display()))?;
+            anyhow::ensure!(!all.is_empty(), "no geometry files in {}/aero", cases.display());
+            let mut out = std::io::stdout().lock();
+            if json {
+                for line in openrocket_report::json_lines(&all)? {
+                    writeln!(out, "{line}")?;
+                }
+            } else if markdown {
+                write!(out, "{}", openrocket_report::markdown(&all))?;
+            } else {
+                write!(out, "{}", openrocket_report::table(&all))?;
+            }
+            out.flush()?;
+            Ok(openrocket_report::bars(&all).iter().all(|b| b.holds()))
         }
     }
 }
