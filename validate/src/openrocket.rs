@@ -870,22 +870,22 @@ impl Design {
             let ignition = ignition_of(mount_name);
             let ignition = if ignition.is_finite() { ignition } else { 0.0 };
             for _ in 0..mount.motors {
-                specs.push(MotorSpec {
-                    nozzle_station_m: mount.nozzle_station_m,
-                    ignition_s: ignition,
-                    thrust: ThrustSpec::Eng { text: found.eng_text.clone(), designation: None },
-                    propellant_mass_kg: Some(num("propellant_mass_kg")?),
-                    dry_mass_kg: Some(num("burnout_mass_kg")?),
-                    dry_cg_m: Some(length - cg_front),
-                    dry_inertia_kg_m2: None,
-                    length_m: Some(length),
-                    diameter_m: Some(num("diameter_m")?),
-                    propellant_cg_m: Some(length - cg_front),
-                    grains: None,
-                    nozzle_exit_radius_m: 0.0,
-                    reference_pressure_pa: None,
-                    propellant_table: None,
+                // Built through serde, so that fields the wire adds later keep their defaults.
+                let motor = serde_json::json!({
+                    "nozzle_station_m": mount.nozzle_station_m,
+                    "ignition_s": ignition,
+                    "thrust": ThrustSpec::Eng { text: found.eng_text.clone(), designation: None },
+                    "propellant_mass_kg": num("propellant_mass_kg")?,
+                    "dry_mass_kg": num("burnout_mass_kg")?,
+                    "dry_cg_m": length - cg_front,
+                    "length_m": length,
+                    "diameter_m": num("diameter_m")?,
+                    "propellant_cg_m": length - cg_front,
                 });
+                specs.push(
+                    serde_json::from_value::<MotorSpec>(motor)
+                        .map_err(|e| ferr(format!("motors/index.json {designation}"), format!("no hpr motor: {e}")))?,
+                );
             }
         }
         // The site and the air: OpenRocket's ISA, at its launch altitude, on a flat Earth or on
@@ -921,15 +921,14 @@ impl Design {
             heading_deg: opt("launch_rod_direction_rad")?.to_degrees(),
             friction: 0.0,
         };
-        let flight = Flight {
-            rocket: rocket.spec.clone(),
-            motors: specs,
-            parachutes: Vec::new(),
-            air_brakes: Default::default(),
-            environment,
-            launch,
-            settings: SettingsSpec::default(),
-        };
+        let flight = serde_json::from_value::<Flight>(serde_json::json!({
+            "rocket": rocket.spec,
+            "motors": specs,
+            "environment": environment,
+            "launch": launch,
+            "settings": SettingsSpec::default(),
+        }))
+        .map_err(|e| ferr("flight".into(), format!("no hpr flight: {e}")))?;
         Ok(ConvertedFlight { flight, rod_length_m: rod })
     }
 }
