@@ -807,8 +807,9 @@ fn rocket_err(e: rocket::RocketError) -> FieldError {
 }
 
 impl RocketSpec {
-    /// Checks the airframe and builds it with its aerodynamics.
-    pub(super) fn build(&self) -> Result<(Airframe, Aerodynamics), FieldError> {
+    /// Checks the airframe and builds it with its aerodynamics (public for coefficient tables
+    /// taken without a flight: `hpr-validate openrocket`).
+    pub fn build(&self) -> Result<(Airframe, Aerodynamics), FieldError> {
         let r = self;
         let placed = r
             .components
