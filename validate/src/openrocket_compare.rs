@@ -17,7 +17,8 @@
 //!   (`configuration.launch_mass_kg`, `launch_cg_x_m`), so that a difference in flight is not one
 //!   of mass models.
 
-use hpr_engine::aero::Flow;
+use hpr_engine::aero::report::ReportAir;
+use hpr_engine::aero::{Aerodynamics, LiftKind};
 use hpr_engine::frames::{Body, Vec3};
 use hpr_engine::recorder::{Event, EventKind, Phase, Recorder, RecorderStop, Sample};
 use hpr_engine::sim::Simulation;
@@ -180,10 +181,16 @@ fn coefficient_lines(
     design: &Design,
     rocket: &BuiltRocket,
 ) -> Result<(Vec<CoefficientLine>, Vec<Breakdown>), ValidateError> {
-    let (airframe, d_ref) =
-        rocket.spec.airframe().map_err(|e| ValidateError::Build { reason: format!("{}: {e}", design.name) })?;
-    let a = design.num_at("/atmosphere/speed_of_sound_mps")?;
-    let nu = design.num_at("/atmosphere/kinematic_viscosity_m2ps")?;
+    let (airframe, aero) =
+        rocket.spec.build().map_err(|e| ValidateError::Build { reason: format!("{}: {e}", design.name) })?;
+    // The table's air: OpenRocket's ISA sea level (its speed of sound, density and viscosity).
+    let rho = design.num_at("/atmosphere/density_kgpm3")?;
+    let air = ReportAir {
+        density_kg_m3: rho,
+        viscosity_pa_s: rho * design.num_at("/atmosphere/kinematic_viscosity_m2ps")?,
+        sound_speed_m_s: design.num_at("/atmosphere/speed_of_sound_mps")?,
+    };
+    let cg = airframe.mass_properties().cg_station_m;
     let rows = design.doc["table"].as_array().ok_or_else(|| ValidateError::Field {
         case: design.name.clone(),
         field: "table".into(),
@@ -199,8 +206,7 @@ fn coefficient_lines(
                 reason: "mach or aoa_deg missing".into(),
             });
         };
-        let flow = Flow { mach, alpha_rad: aoa.to_radians(), speed_of_sound_m_s: a, kinematic_viscosity_m2_s: nu };
-        let c = airframe.coefficients(d_ref, &flow);
+        let c = aero.coefficients(mach, aoa.to_radians(), cg, &air);
         lines.push(CoefficientLine {
             design: design.name.clone(),
             mach,
@@ -208,7 +214,7 @@ fn coefficient_lines(
             hpr: Coeffs {
                 cn_alpha_per_rad: Some(c.cn_alpha_per_rad),
                 cp_x_m: c.cp_station_m,
-                cd_total: c.cd_total,
+                cd_total: Some(c.cd_total),
                 cd_friction: c.cd_friction,
                 cd_pressure: c.cd_pressure,
                 cd_base: c.cd_base,
@@ -216,28 +222,45 @@ fn coefficient_lines(
             openrocket: openrocket_coeffs(row),
         });
         if BREAKDOWN_MACH.contains(&mach) && aoa == 0.0 {
-            components.push((mach, component_lines(rocket, row, &c)));
+            components.push((mach, component_lines(rocket, row, &aero, mach)));
         }
     }
     Ok((lines, components))
 }
 
+/// The normal-force slopes of hpr's components at `mach`, α = 0, with the component index
+/// each lift surface names (`fin set (components[3])`) and its station. A one- or two-fin set
+/// lifts across its own plane only: its slope in the x–z plane of the coefficient table is the
+/// slope times the xx term of its roll-position matrix. Body lift has no slope at α = 0.
+fn surface_slopes(aero: &Aerodynamics, mach: f64) -> Vec<(usize, f64, f64)> {
+    let lift = &aero.lift;
+    (0..lift.names().len())
+        .filter_map(|k| {
+            let (c, x) = lift.surface_at(k, mach);
+            let c = match lift.kinds()[k] {
+                LiftKind::Slope => c,
+                LiftKind::Directional([xx, _, _]) => c * xx,
+                LiftKind::BodyLift => return None,
+            };
+            let i = lift.names()[k].rsplit_once("components[")?.1.split(']').next()?.parse().ok()?;
+            Some((i, c, x))
+        })
+        .collect()
+}
+
 /// The per-component breakdown: OpenRocket's non-assembly components, each beside the hpr
-/// components built from it (summed).
-fn component_lines(rocket: &BuiltRocket, row: &Value, c: &hpr_engine::aero::Coefficients) -> Vec<ComponentLine> {
+/// components built from it (normal force summed; hpr's drag is not split by component).
+fn component_lines(rocket: &BuiltRocket, row: &Value, aero: &Aerodynamics, mach: f64) -> Vec<ComponentLine> {
+    let slopes = surface_slopes(aero, mach);
     let mut out = Vec::new();
     for comp in row["components"].as_array().map(Vec::as_slice).unwrap_or(&[]) {
         if comp["assembly"].as_bool() == Some(true) {
             continue;
         }
         let name = comp["name"].as_str().unwrap_or_default().to_string();
-        let ours: Vec<_> = c.components.iter().filter(|h| rocket.origin.get(h.component) == Some(&name)).collect();
-        let sum = |f: &dyn Fn(&hpr_engine::aero::ComponentCoefficients) -> Option<f64>| -> Option<f64> {
-            let v: Vec<f64> = ours.iter().filter_map(|h| f(h)).collect();
-            (!v.is_empty()).then(|| v.iter().sum())
-        };
-        let cna = sum(&|h| Some(h.cn_alpha_per_rad));
-        let moment = sum(&|h| h.cp_station_m.map(|x| x * h.cn_alpha_per_rad));
+        let ours: Vec<_> = slopes.iter().filter(|(i, _, _)| rocket.origin.get(*i) == Some(&name)).collect();
+        let cna = (!ours.is_empty()).then(|| ours.iter().map(|s| s.1).sum::<f64>());
+        let moment = (!ours.is_empty()).then(|| ours.iter().map(|s| s.1 * s.2).sum::<f64>());
         let or_cna = opt(&comp["cn_alpha_per_rad"]);
         out.push(ComponentLine {
             name,
@@ -249,9 +272,9 @@ fn component_lines(rocket: &BuiltRocket, row: &Value, c: &hpr_engine::aero::Coef
                     _ => None,
                 },
                 cd_total: None,
-                cd_friction: sum(&|h| h.cd_friction),
-                cd_pressure: sum(&|h| h.cd_pressure),
-                cd_base: sum(&|h| h.cd_base),
+                cd_friction: None,
+                cd_pressure: None,
+                cd_base: None,
             },
             openrocket: Coeffs {
                 cn_alpha_per_rad: or_cna,

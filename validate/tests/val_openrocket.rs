@@ -6,14 +6,12 @@
 //! simulation in calm air (`flights/examples_sim0.json`), with its motors (`motors/`).
 //!
 //! The bars and their tolerances are argued in `validate/src/openrocket_report.rs`;
-//! `docs/validation-openrocket.md` gives every number. The C_D and computed-drag apogee bars are
-//! not asserted here yet: hpr computes no drag until the drag buildup of issue 10 lands (the
-//! report shows them failing for that reason).
+//! `docs/validation-openrocket.md` gives every number.
 
 use std::path::PathBuf;
 
 use hpr_validate::openrocket_compare::{run_dir, DesignResult};
-use hpr_validate::openrocket_report::{bars, rel, CN_ALPHA_TOL, CP_TOL};
+use hpr_validate::openrocket_report::{bars, rel, APOGEE_TOL, CD_TOL, CN_ALPHA_TOL, CP_TOL};
 
 fn reference_dir() -> PathBuf {
     let root = std::env::var_os("HPR_REFERENCE_DIR")
@@ -30,20 +28,6 @@ fn all() -> Vec<DesignResult> {
     assert!(all.len() >= 13, "expected at least 13 designs, found {}", all.len());
     assert!(all.iter().filter(|d| d.unsupported.is_none()).count() >= 9, "fewer than 9 designs built");
     all
-}
-
-/// Whether a design has a fin set of one or two fins: hpr's normal force averages a set over
-/// roll (n/2 of a fin's slope), which is right for three or more evenly spaced fins only. Such
-/// sets need each fin at its own roll position (issue 10, the engine's part), so the lift bars
-/// skip these designs until it lands; the report shows their difference component by
-/// component.
-fn has_one_or_two_fin_set(path_design: &str) -> bool {
-    let path = reference_dir().join("aero").join(format!("{path_design}.json"));
-    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    fn walk(n: &serde_json::Value) -> bool {
-        n["fin_count"].as_u64().is_some_and(|c| c < 3) || n["children"].as_array().is_some_and(|c| c.iter().any(walk))
-    }
-    walk(&doc["geometry"])
 }
 
 /// The built rocket weighs what OpenRocket's does at launch, and its centre of mass is where
@@ -67,7 +51,8 @@ fn val_openrocket_launch_mass_and_centre() {
 }
 
 /// C_Nα and the centre of pressure within 3 % of OpenRocket's at Mach ≤ 0.5, α = 0, on every
-/// design built (those with one- or two-fin sets aside: see `has_one_or_two_fin_set`).
+/// design built (the one- and two-fin sets of "Simulation extensions" included: hpr gives each
+/// fin its own roll position, as OpenRocket does).
 #[test]
 fn val_openrocket_subsonic_normal_force() {
     let all = all();
@@ -75,18 +60,34 @@ fn val_openrocket_subsonic_normal_force() {
     let mut failed = Vec::new();
     let mut scored = 0;
     for b in bars(&all).iter().filter(|b| b.bar == "cn_alpha" || b.bar == "cp") {
-        if has_one_or_two_fin_set(&b.design) {
-            eprintln!("skipped (one- or two-fin set): {} {} {:?}", b.design, b.bar, b.worst_rel);
-            continue;
-        }
         scored += 1;
         eprintln!("{} {}: worst {:+.3e} at {}", b.design, b.bar, b.worst_rel.unwrap_or(f64::NAN), b.at);
         if !b.holds() {
             failed.push(format!("{} {}: {:?} at {}", b.design, b.bar, b.worst_rel, b.at));
         }
     }
-    assert!(scored >= 14, "expected at least 7 designs scored on both bars, found {scored} bars");
+    assert!(scored >= 18, "expected at least 9 designs scored on both bars, found {scored} bars");
     assert!(failed.is_empty(), "outside 3 %:\n{}", failed.join("\n"));
+}
+
+/// hpr's own total C_D within 10 % of OpenRocket's below Mach 0.8 (α = 0) on every design
+/// built, and its calm apogee on its own aerodynamics within 5 % of OpenRocket's on every
+/// single-stage design built (tolerances argued in openrocket_report.rs).
+#[test]
+fn val_openrocket_drag_and_calm_apogee() {
+    let all = all();
+    assert_eq!((CD_TOL, APOGEE_TOL), (0.10, 0.05));
+    let b = bars(&all);
+    let mut failed = Vec::new();
+    for x in b.iter().filter(|b| b.bar == "cd_total" || b.bar == "apogee") {
+        eprintln!("{} {}: worst {:+.3e} at {}", x.design, x.bar, x.worst_rel.unwrap_or(f64::NAN), x.at);
+        if !x.holds() {
+            failed.push(format!("{} {}: {:?} at {}", x.design, x.bar, x.worst_rel, x.at));
+        }
+    }
+    let scored = |name: &str| b.iter().filter(|x| x.bar == name).count();
+    assert!(scored("cd_total") >= 9 && scored("apogee") >= 9, "fewer than 9 designs scored");
+    assert!(failed.is_empty(), "outside the bars:\n{}", failed.join("\n"));
 }
 
 /// On OpenRocket's own C_D against Mach, hpr's calm flight of every single-stage design built
@@ -172,7 +173,7 @@ fn val_openrocket_converter_on_edited_designs() {
     *power.pointer_mut(&format!("{nose}/shape")).unwrap() = "POWER".into();
     *power.pointer_mut(&format!("{nose}/shape_parameter")).unwrap() = 0.5.into();
     let built = build(&power, "power").expect("a power-series nose builds");
-    assert!(built.spec.airframe().is_ok());
+    assert!(built.spec.build().is_ok());
 
     let mut pods = doc.clone();
     let mut pod = doc.pointer(nose).unwrap().clone();
