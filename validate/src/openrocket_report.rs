@@ -48,6 +48,19 @@ roll-averaged model gives n/2; the drag as skin friction (turbulent with a rough
 thickness corrections), nose and fin pressure drag, base drag (0.12 + 0.13 M²) or 0.25/M on each aft step, with no \
 power-on base drag.\n\n";
 
+/// Why the normal force parts from OpenRocket's past Mach 1.5 (OpenRocket's method is fixed; the
+/// numbers are in the tables above).
+const PAST_MACH_ONE: &str = "From Mach 1.5 hpr's C_Nα is 20 to 80 % above OpenRocket's and its centre of pressure up to a fifth \
+further aft (the component tables at Mach 2 below: the fin sets alone differ, the noses agree exactly). The sources side \
+with hpr. OpenRocket takes a fin's supersonic slope as (A_fin/A_ref)(K₁ + K₂α + K₃α²) with \
+K₁ = 2/β (Niskanen 2013, eqs. 3.41–3.47): Busemann's pressure coefficient of one surface inclined at α. A flat plate has \
+two faces, compressed below and expanded above, whose pressure coefficients are ±K₁α + K₂α² ± K₃α³, so its normal force \
+is 2K₁α + 2K₃α³: the linear term is Ackeret's 4α/β (Ackeret 1925; Liepmann and Roshko 1957, ch. 8), twice \
+OpenRocket's. hpr uses the two faces with the tip's Mach-cone loss (Bonney 1947), which lands between OpenRocket's value \
+and the two-dimensional one. Between Mach 0.9 and 1.5 both codes blend, so the differences there are of their joins. \
+The drag agrees within a few percent to Mach 3, and so does the supersonic flight (`supersonic_sim2`, Mach 1.15): a \
+calm, near-vertical flight barely uses the normal force.\n\n";
+
 /// (hpr − OpenRocket)/|OpenRocket|.
 pub fn rel(hpr: Option<f64>, openrocket: Option<f64>) -> Option<f64> {
     match (hpr, openrocket) {
@@ -392,6 +405,7 @@ normal force: it separates the flight (masses, motor, rod, air, integration) fro
         }
     }
     s += "\n";
+    s += PAST_MACH_ONE;
 
     // The component breakdown.
     s += "## Component by component\n\n";
