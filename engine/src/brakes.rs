@@ -208,10 +208,18 @@ impl AirBrakes {
     }
 }
 
+/// The axial force −½ρ (C_D A) V u_z, N (ADR 0002's law on the braked drag area).
+#[inline]
+pub fn axial_force_n(rho_kg_m3: f64, cd_area_m2: f64, speed_m_s: f64, axial_airspeed_m_s: f64) -> f64 {
+    -0.5 * rho_kg_m3 * cd_area_m2 * speed_m_s * axial_airspeed_m_s
+}
+
 /// The axial drag area C_D·A (m²) the rocket flies at Mach `mach` with the brakes at `levels`
 /// (one per brake), given the rocket's own `rocket_m2`: each deployed brake, in order, replaces
-/// or adds to what is there (RocketPy 1.13.0's order of the same loop).
-#[inline]
+/// or adds to what is there (RocketPy 1.13.0's order of the same loop). Out of line, and marked
+/// cold: most flights have no brakes, and the derivative's hot path should not carry their code.
+#[cold]
+#[inline(never)]
 pub fn drag_area_m2(brakes: &[AirBrakes], levels: &[f64], mach: f64, rocket_m2: f64) -> f64 {
     let mut a = rocket_m2;
     for (b, &l) in brakes.iter().zip(levels) {

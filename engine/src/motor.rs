@@ -255,8 +255,9 @@ pub enum Propellant {
     Grains(Grains),
     /// The propellant's mass, centre and inertia against time, as tabulated for a hybrid or
     /// liquid motor whose propellant does not burn away in proportion to the impulse (decision
-    /// 0015): the mass flow is the table's, not −F/c.
-    Table(PropellantTable),
+    /// 0015): the mass flow is the table's, not −F/c. Boxed, so that the enum stays the size of
+    /// the other layouts and matching on it stays a tag test in the derivative's mass sums.
+    Table(Box<PropellantTable>),
 }
 
 impl Propellant {
@@ -828,9 +829,16 @@ impl Motor {
     /// without the flow rate and the inertia, for the mass properties' differences.
     #[inline]
     pub fn propellant_mass_kg(&self, t_s: f64) -> f64 {
-        if let Propellant::Table(table) = &self.propellant {
-            return table.at(t_s).0;
+        match &self.propellant {
+            Propellant::Table(table) => table.at(t_s).0,
+            _ => self.burnt_down_kg(t_s),
         }
+    }
+
+    /// The propellant left at `t_s` of a propellant that burns away with the impulse (lumped or
+    /// grains).
+    #[inline]
+    fn burnt_down_kg(&self, t_s: f64) -> f64 {
         let m0 = self.propellant.initial_mass_kg();
         if t_s <= 0.0 {
             m0
@@ -850,12 +858,16 @@ impl Motor {
     /// inertia about that centre at `t_s` after ignition: `propellant_at` without the flow.
     #[inline]
     pub(crate) fn propellant_props(&self, t_s: f64) -> (f64, f64, (f64, f64)) {
-        if let Propellant::Table(table) = &self.propellant {
-            let (m, _, cg, inertia) = table.at(t_s);
-            return (m, cg, inertia);
+        match &self.propellant {
+            Propellant::Table(table) => {
+                let (m, _, cg, inertia) = table.at(t_s);
+                (m, cg, inertia)
+            }
+            p => {
+                let mass_kg = self.burnt_down_kg(t_s);
+                (mass_kg, p.cg_m(), p.inertia_kgm2(mass_kg))
+            }
         }
-        let mass_kg = self.propellant_mass_kg(t_s);
-        (mass_kg, self.propellant.cg_m(), self.propellant.inertia_kgm2(mass_kg))
     }
 }
 

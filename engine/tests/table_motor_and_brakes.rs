@@ -33,7 +33,7 @@ fn climb(with_flow: bool) -> (f64, f64) {
     .expect("a valid table");
     let motor = Motor {
         curve: ThrustCurve::new(vec![(0.0, f), (burn, f)]).expect("valid"),
-        propellant: Propellant::Table(table),
+        propellant: Propellant::Table(Box::new(table)),
         dry_mass_kg: 0.0,
         dry_cg_m: cg_m,
         dry_inertia_kgm2: (0.0, 0.0),

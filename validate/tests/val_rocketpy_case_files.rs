@@ -173,3 +173,40 @@ fn regress_missing_named_file_is_an_error_naming_the_path() {
     let msg = c.convert(DragVariant::B, "calm").expect_err("the motor file is missing").to_string();
     assert!(msg.contains("hpr-validate-no-such-reference-root/data/motors/cesaroni/Cesaroni_M1670.eng"), "{msg}");
 }
+
+/// An airfoil given as a file alone, or as a bare list of points, gives the fins the section
+/// slope the case's own loaded table gives (RocketPy's slope at 1e-3 of the linear lift curve:
+/// the first segment of NACA0012-radians.txt, 0.11/0.017453293 per rad): the same numbers read
+/// three ways, so the same slope to the last bit.
+#[test]
+fn regress_airfoil_as_file_or_points_gives_the_same_slope() {
+    let slope = |c: &Case| {
+        let conv = c.convert(DragVariant::B, "calm").expect("converts");
+        conv.flight
+            .rocket
+            .components
+            .iter()
+            .find_map(|k| match k {
+                hpr_service::wire::ComponentSpec::FinSet(f) => f.section_lift_slope_per_rad,
+                _ => None,
+            })
+            .expect("a fin set with an airfoil slope")
+    };
+    let base = case("calisto");
+    let loaded = slope(&base);
+    assert!((loaded - 0.11 / 0.017453293).abs() < 1e-12, "{loaded}");
+    let fins = base.inputs["rocket"]["aerodynamic_surfaces"]
+        .as_array()
+        .expect("surfaces")
+        .iter()
+        .position(|s| s.get("airfoil").is_some_and(|a| !a.is_null()))
+        .expect("calisto's fins have an airfoil");
+    let mut file_only = base.clone();
+    let a = &mut file_only.inputs["rocket"]["aerodynamic_surfaces"][fins]["airfoil"];
+    let table = a["table_as_loaded"].clone();
+    a.as_object_mut().expect("an object").remove("table_as_loaded");
+    assert_eq!(slope(&file_only), loaded);
+    let mut points = base.clone();
+    points.inputs["rocket"]["aerodynamic_surfaces"][fins]["airfoil"] = table;
+    assert_eq!(slope(&points), loaded);
+}

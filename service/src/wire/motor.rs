@@ -345,7 +345,7 @@ impl MotorSpec {
                         ))
                     }
                 };
-                Propellant::Table(
+                Propellant::Table(Box::new(
                     PropellantTable::new(
                         tab.t_s.clone(),
                         tab.mass_kg.clone(),
@@ -354,7 +354,7 @@ impl MotorSpec {
                         inertia,
                     )
                     .map_err(|e| table_err(path, e))?,
-                )
+                ))
             }
             (Some(g), None) => Propellant::Grains(Grains {
                 count: g.count,
