@@ -138,6 +138,17 @@ impl AirBrakes {
         if !(rate_hz > 0.0 && rate_hz.is_finite()) {
             return Err(invalid("controller_rate_hz", "must be positive and finite"));
         }
+        // Each tick that changes the level is a stop of the integrator, as a thrust curve's knots
+        // are: no closer than `motor::MIN_KNOT_SPACING_S`.
+        if rate_hz * crate::motor::MIN_KNOT_SPACING_S > 1.0 {
+            return Err(invalid(
+                "controller_rate_hz",
+                format!(
+                    "must be at most {} Hz: its ticks would be closer than the integrator resolves",
+                    1.0 / crate::motor::MIN_KNOT_SPACING_S
+                ),
+            ));
+        }
         if schedule.is_empty() {
             return Err(invalid("schedule", "needs at least one point"));
         }

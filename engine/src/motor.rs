@@ -219,7 +219,10 @@ fn clip_negative(points: &[(f64, f64)]) -> (Vec<f64>, Vec<f64>, Clipped) {
                 let tc = t0 + dt * (f0 / (f0 - f));
                 let below = if f0 < 0.0 { (f0, tc - t0) } else { (f, t - tc) };
                 clipped.impulse_ns -= 0.5 * below.0 * below.1;
-                if tc > t0 && tc < t {
+                // A crossing closer to a sample than the integrator resolves is not a knot of its
+                // own: the kink it leaves inside an interval that short moves the impulse by less
+                // than F·1e-6 s.
+                if tc - t0 >= MIN_KNOT_SPACING_S && t - tc >= MIN_KNOT_SPACING_S {
                     t_s.push(tc);
                     f_n.push(0.0);
                 }
@@ -366,6 +369,13 @@ impl PropellantTable {
             }
             if i > 0 && t <= t_s[i - 1] {
                 return Err(invalid(format!("propellant.table.t_s[{i}]"), "times must increase"));
+            }
+            // Each time is a stop of the integrator, as a thrust curve's knots are.
+            if i > 0 && t - t_s[i - 1] < MIN_KNOT_SPACING_S {
+                return Err(invalid(
+                    format!("propellant.table.t_s[{i}]"),
+                    format!("less than {MIN_KNOT_SPACING_S} s after the time before it: closer than the integrator resolves"),
+                ));
             }
         }
         table_column("propellant.table.mass_kg", &mass_kg, n)?;
