@@ -322,3 +322,22 @@ fn regress_negative_thrust_samples_fly_clipped() {
         .unwrap();
     assert!((clipped / plain - 1.0).abs() < 1e-5, "clipped {clipped} m, as shipped {plain} m");
 }
+
+/// hpr on its own drag, computed from the geometry in the inputs (`--computed-drag`): every case
+/// flies, and every apogee is within 15% of the measured one. The converter's geometry has no fin
+/// thickness, finish, lugs or joints, so its drag is low and the apogees high (measured: up to
+/// +11.6%, mean 6.7%); 15% still fails a conversion that loses a part of the drag buildup or the
+/// rocket (no fins: tens of percent), and the goal (under 3%) is reported, not asserted.
+#[test]
+fn val_real_flights_fly_on_computed_drag() {
+    let (rows, failures) = real::run(&cases_dir(), &[DragSource::Computed]).expect("the report runs");
+    assert!(failures.is_empty(), "{failures:?}");
+    assert_eq!(rows.len(), real::measured(&cases_dir()).expect("measured").len());
+    for r in &rows {
+        let e = r.hpr_err_pct().expect("an apogee");
+        assert!(e.abs() < 15.0, "{}: {e:+.2}% on computed drag", r.case);
+    }
+    for s in real::summaries(&rows) {
+        eprintln!("{s:?}");
+    }
+}
