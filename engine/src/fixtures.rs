@@ -66,6 +66,7 @@ pub fn vehicle(aero: Aerodynamics, with_motor: bool) -> Vehicle {
             Guide { fore_station_m: 0.905, aft_station_m: 0.915 },
             Guide { fore_station_m: 2.059, aft_station_m: 2.069 },
         ],
+        fins_past_aft_end_m: None,
         aft_end_station_m: 2.158,
     }
 }

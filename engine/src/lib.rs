@@ -18,5 +18,6 @@ pub mod ode;
 pub mod recorder;
 pub mod rocket;
 pub mod sim;
+pub mod stability;
 pub mod summary;
 pub mod vehicle;

@@ -67,6 +67,22 @@ pub struct Summary {
     /// height falls at the end of the stage it was the last to open (when the next one opens,
     /// or at ground contact), m/s; none if it never opened or another opened at the same time.
     pub descent_rate_m_s: Vec<Option<f64>>,
+    /// Mass at liftoff, kg (the stability report, `crate::stability`).
+    pub liftoff_mass_kg: Option<f64>,
+    /// Average thrust of the motors lit at the start over the liftoff weight.
+    pub thrust_to_weight: Option<f64>,
+    /// Centre of mass at liftoff, m aft of the nose tip.
+    pub cg_liftoff_station_m: Option<f64>,
+    /// Centre of mass after the last burnout, m aft of the nose tip.
+    pub cg_burnout_station_m: Option<f64>,
+    /// The Mach numbers of the stability report (`stability::STABILITY_MACH`).
+    pub stability_mach: Vec<Option<f64>>,
+    /// The centre of pressure at each of `stability_mach`, m aft of the nose tip.
+    pub cp_station_m: Vec<Option<f64>>,
+    /// The static margin at liftoff at each of `stability_mach`, calibres.
+    pub static_margin_liftoff_cal: Vec<Option<f64>>,
+    /// The static margin after burnout at each of `stability_mach`, calibres.
+    pub static_margin_burnout_cal: Vec<Option<f64>>,
 }
 
 impl Summary {
@@ -96,6 +112,14 @@ impl Summary {
             landing_lat_lon_deg: None,
             impact_vertical_speed_m_s: None,
             descent_rate_m_s: Vec::new(),
+            liftoff_mass_kg: None,
+            thrust_to_weight: None,
+            cg_liftoff_station_m: None,
+            cg_burnout_station_m: None,
+            stability_mach: Vec::new(),
+            cp_station_m: Vec::new(),
+            static_margin_liftoff_cal: Vec::new(),
+            static_margin_burnout_cal: Vec::new(),
         }
     }
 }
@@ -178,6 +202,16 @@ impl<'a> SummaryRecorder<'a> {
             self.summary.impact_time_s = None;
         }
         self.summary.static_margin_cal = static_margin_cal(sim, 0.0);
+        let r = sim.stability();
+        let m = &mut self.summary;
+        m.liftoff_mass_kg = Some(r.liftoff_mass_kg);
+        m.thrust_to_weight = r.thrust_to_weight;
+        m.cg_liftoff_station_m = Some(r.cg_liftoff_station_m);
+        m.cg_burnout_station_m = Some(r.cg_burnout_station_m);
+        m.stability_mach = crate::stability::STABILITY_MACH.iter().map(|&x| Some(x)).collect();
+        m.cp_station_m = r.cp_station_m;
+        m.static_margin_liftoff_cal = r.static_margin_liftoff_cal;
+        m.static_margin_burnout_cal = r.static_margin_burnout_cal;
         self.summary
     }
 }

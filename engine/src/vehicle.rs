@@ -68,6 +68,9 @@ pub struct Vehicle {
     pub guides: Vec<Guide>,
     /// Station of the body's aft end, m aft of the nose tip.
     pub aft_end_station_m: f64,
+    /// How far the furthest fin set reaches past the body's aft end, m, if it does (a design
+    /// warning, `stability`).
+    pub fins_past_aft_end_m: Option<f64>,
 }
 
 /// Mass properties of the assembly at one time.

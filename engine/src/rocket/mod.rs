@@ -768,6 +768,22 @@ impl Airframe {
             .fold(0.0, f64::max)
     }
 
+    /// How far the furthest fin set (or tube fin set) reaches past the body's aft end, m, when
+    /// it does by more than a millimetre.
+    pub fn fins_past_aft_end_m(&self) -> Option<f64> {
+        let aft = self.aft_end_station_m();
+        let reach = self
+            .components
+            .iter()
+            .filter_map(|p| match &p.component {
+                Component::FinSet(f) => Some(p.station_m + f.planform.axial_extent_m().1),
+                Component::TubeFinSet(t) => Some(p.station_m + t.length_m),
+                _ => None,
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        (reach - aft > 1e-3).then_some(reach - aft)
+    }
+
     /// The rail guides' axial extents (fore, aft stations), m aft of the nose tip: a button's
     /// over its outer diameter, a lug's over its length.
     pub fn guides(&self) -> Vec<(f64, f64)> {
