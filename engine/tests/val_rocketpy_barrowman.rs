@@ -292,3 +292,43 @@ fn val_rocketpy_declared_mass_becomes_the_airframe_mass() {
         assert_eq!(rb.inertia_cg.m[(2, 2)], i33, "{name}");
     }
 }
+
+/// The computed normal force (ADR 0026) with body lift off, against RocketPy's on its four
+/// examples, per surface and as a static margin. At Mach 0 to 0.5 the two share every formula
+/// (Barrowman's noses and tails, Diederich's fins with the section slope over √(1 − M²), the
+/// same interference factors), so each surface's slope and centre of pressure agree to 1e-9;
+/// from Mach 0.8 they part (RocketPy holds its β at 0.6, the computed model joins a
+/// supersonic one), which is not compared. The static margin at t = 0 is within 0.1 calibre
+/// (the bar; measured the same 4e-14 as the RocketPy model).
+#[test]
+fn val_rocketpy_computed_normal_force_without_body_lift() {
+    use hpr_engine::aero::{computed_lift, BuildOptions};
+    let mut worst_margin: f64 = 0.0;
+    for name in CASES {
+        let case = build(name);
+        let mut opts = BuildOptions::new(2.0 * case.radius_m);
+        opts.body_lift = false;
+        let lift = computed_lift(case.airframe.components(), &opts);
+        let theirs = case.rocket["aerodynamic_surfaces"].as_array().unwrap();
+        assert_eq!(lift.kinds().len(), theirs.len(), "{name}: one surface per RocketPy surface");
+        for (k, t) in theirs.iter().enumerate() {
+            let area_ratio = num(t, "reference_area") / case.reference_area_m2;
+            for p in t["rocketpy_clalpha_vs_mach"].as_array().unwrap() {
+                let (mach, cla) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+                if mach > 0.5 {
+                    continue;
+                }
+                let (ours, x) = lift.surface_at(k, mach);
+                assert!(rel(ours, cla * area_ratio) < REL_TOL, "{name} surface {k} at Mach {mach}: {ours} vs {}", cla * area_ratio);
+                let cp = case.station(z_of(t)) + num(t, "cpz");
+                assert!((x - cp).abs() < REL_TOL * cp.abs().max(1.0), "{name} surface {k}: CP {x} vs {cp}");
+            }
+        }
+        let cg = case.station(num(&case.rocket, "center_of_mass_t0_m"));
+        let margin = (lift.cp_station_m(0.0).unwrap() - cg) / (2.0 * case.radius_m);
+        let d = (margin - num(&case.rocket, "static_margin_t0_cal")).abs();
+        worst_margin = worst_margin.max(d);
+        assert!(d < 0.1, "{name}: static margin {margin} vs RocketPy's");
+    }
+    eprintln!("worst static-margin difference {worst_margin:e} calibres");
+}

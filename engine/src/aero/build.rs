@@ -1,7 +1,7 @@
 //! The computed aerodynamics of a list of components, precomputed once a flight: every
 //! component's normal-force coefficient and station, the roll coefficients and the drag's Mach
 //! terms sampled on one Mach grid to Mach 5, with the skin friction's Reynolds number left to
-//! the flight (docs/aerodynamics.md; ADRs 0015–0018).
+//! the flight (docs/aerodynamics.md; ADRs 0021 and 0025–0028).
 //!
 //! The buildup follows Barrowman 1967 and Niskanen 2013 (OpenRocket's technical
 //! documentation): Barrowman's components with Galejs's body lift; fins by Diederich's

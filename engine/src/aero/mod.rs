@@ -11,7 +11,7 @@
 //! - `rocketpy`: Barrowman's normal force with RocketPy 1.13.0's conventions, for parity.
 //! - `report`: the coefficient table and the stability numbers the service prints.
 //!
-//! The model page is docs/aerodynamics.md; the choices are ADRs 0002, 0009 and 0015–0018.
+//! The model page is docs/aerodynamics.md; the choices are ADRs 0002, 0009, 0021 and 0025–0028.
 
 pub mod body;
 pub mod build;
