@@ -7,6 +7,63 @@ info:
     identifier: MIT OR Apache-2.0
   version: 0.1.0
 paths:
+  /aerodynamics:
+    post:
+      tags:
+      - aerodynamics
+      summary: |-
+        The rocket's aerodynamic coefficients against Mach and angle of attack, as `hpr aero`
+        prints them.
+      operationId: post_aerodynamics
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/AeroRequest'
+        required: true
+      responses:
+        '200':
+          description: 'NDJSON: one `stability` line, a `warning` line for each design warning, then a `coefficients` line for each Mach number and angle (Mach outer, angle inner), at ISA sea level. The same bytes as `hpr aero`.'
+          content:
+            application/x-ndjson:
+              schema:
+                $ref: '#/components/schemas/AeroLine'
+        '400':
+          description: Malformed JSON
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '408':
+          description: The body did not arrive in time
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '413':
+          description: Body too large
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '415':
+          description: The body is not declared as JSON
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '422':
+          description: A value is wrong; `path` names it
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+        '503':
+          description: Every flight slot is taken (see Retry-After), or shutting down
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
   /examples:
     get:
       tags:
@@ -200,6 +257,79 @@ paths:
                 $ref: '#/components/schemas/ErrorBody'
 components:
   schemas:
+    AeroLine:
+      oneOf:
+      - allOf:
+        - $ref: '#/components/schemas/StabilityLine'
+          description: The stability report.
+        - type: object
+          required:
+          - type
+          properties:
+            type:
+              type: string
+              enum:
+              - stability
+        description: The stability report.
+      - allOf:
+        - $ref: '#/components/schemas/WarningLine'
+          description: A design warning.
+        - type: object
+          required:
+          - type
+          properties:
+            type:
+              type: string
+              enum:
+              - warning
+        description: A design warning.
+      - allOf:
+        - $ref: '#/components/schemas/CoefficientsLine'
+          description: The coefficients at one Mach number and angle.
+        - type: object
+          required:
+          - type
+          properties:
+            type:
+              type: string
+              enum:
+              - coefficients
+        description: The coefficients at one Mach number and angle.
+      description: One line of the table's stream, told by its `type`.
+    AeroRequest:
+      type: object
+      description: The body of `POST /aerodynamics`.
+      properties:
+        alpha_deg:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Angles of attack, degrees, each in [0, 90] (default 0 and 2).
+        example:
+          type:
+          - string
+          - 'null'
+          description: The name of an embedded example (see `GET /examples`).
+        flight:
+          oneOf:
+          - $ref: '#/components/schemas/Flight'
+            description: The flight whose rocket is tabulated (give this or `example`).
+          - type: 'null'
+        mach:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: Mach numbers, each in [0, 5) (default OpenRocket's 0.05 … 3).
+        overrides:
+          type: object
+          description: Values to set in the flight, by JSON Pointer (RFC 6901).
+      additionalProperties: false
     AeroSpec:
       type: object
       description: |-
@@ -448,6 +578,93 @@ components:
             format: double
         description: '[[Mach, C_D], …].'
       description: 'A drag coefficient: a constant, or a table of [Mach, C_D] pairs (linear, constant beyond).'
+    CoefficientsLine:
+      type: object
+      description: |-
+        The coefficients at one Mach number and angle of attack, on the reference area and length,
+        at ISA sea level (docs/aerodynamics.md, Reports).
+      required:
+      - mach
+      - alpha_deg
+      - cn_alpha_per_rad
+      - cn
+      - cd_total
+      - ca
+      - c_l0
+      - c_lp
+      - c_mq
+      - cg_station_m
+      properties:
+        alpha_deg:
+          type: number
+          format: double
+          description: Angle of attack, degrees.
+        c_l0:
+          type: number
+          format: double
+          description: Roll forcing from the cant.
+        c_lp:
+          type: number
+          format: double
+          description: Roll damping per unit p d/2V.
+        c_mq:
+          type: number
+          format: double
+          description: Pitch damping per unit q d/2V about `cg_station_m`, from the components' local flows.
+        ca:
+          type: number
+          format: double
+          description: Axial-force coefficient at α.
+        cd_base:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Its base drag (computed drag).
+        cd_friction:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Its skin friction (computed drag; null for a declared one).
+        cd_pressure:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Its pressure drag (computed drag).
+        cd_total:
+          type: number
+          format: double
+          description: Drag coefficient at α = 0.
+        cg_station_m:
+          type: number
+          format: double
+          description: The centre of mass the moments are about (liftoff), m aft of the nose tip.
+        cn:
+          type: number
+          format: double
+          description: Normal-force coefficient at α.
+        cn_alpha_per_rad:
+          type: number
+          format: double
+          description: 'Normal-force slope per radian: the small-angle sum at α = 0, C_N/α above.'
+        cp_station_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Centre of pressure, m aft of the nose tip (null without a normal force).
+        mach:
+          type: number
+          format: double
+          description: Mach number.
+        reynolds:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Reynolds number on the rocket's length (computed drag), or null.
     ComponentSpec:
       oneOf:
       - $ref: '#/components/schemas/NoseConeSpec'
@@ -1049,6 +1266,18 @@ components:
               enum:
               - error
         description: The last line of a stream that failed.
+      - allOf:
+        - $ref: '#/components/schemas/WarningLine'
+          description: 'A design warning: before the first line, or after the `rail_exit` event it is about.'
+        - type: object
+          required:
+          - type
+          properties:
+            type:
+              type: string
+              enum:
+              - warning
+        description: 'A design warning: before the first line, or after the `rail_exit` event it is about.'
       description: One line of a flight's stream, told by its `type`.
     Format:
       type: string
@@ -2166,6 +2395,68 @@ components:
             flight (`FLIGHT_TOLERANCE`, the spec's), 1e-6 for each run of a sweep
             (`SWEEP_TOLERANCE`; decision 0014).
       additionalProperties: false
+    StabilityLine:
+      type: object
+      description: |-
+        The stability report (`hpr_engine::stability`): the centre of mass at liftoff and burnout,
+        the centre of pressure and static margin against Mach, the liftoff mass and thrust-to-weight.
+      required:
+      - liftoff_mass_kg
+      - cg_liftoff_station_m
+      - cg_burnout_station_m
+      - mach
+      - cp_station_m
+      - static_margin_liftoff_cal
+      - static_margin_burnout_cal
+      properties:
+        cg_burnout_station_m:
+          type: number
+          format: double
+          description: Centre of mass after the last burnout, m aft of the nose tip.
+        cg_liftoff_station_m:
+          type: number
+          format: double
+          description: Centre of mass at liftoff, m aft of the nose tip.
+        cp_station_m:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The centre of pressure at each, m aft of the nose tip (null without a normal force).
+        liftoff_mass_kg:
+          type: number
+          format: double
+          description: Mass at liftoff, kg.
+        mach:
+          type: array
+          items:
+            type: number
+            format: double
+          description: The Mach numbers of the lists below.
+        static_margin_burnout_cal:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The static margin after burnout at each, calibres.
+        static_margin_liftoff_cal:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The static margin at liftoff at each, calibres.
+        thrust_to_weight:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'The motors lit at the start: average thrust over the liftoff weight (null without one).'
     Stats:
       type: object
       description: Statistics of one quantity over the runs that have it.
@@ -2220,6 +2511,10 @@ components:
       - steps
       - evaluations
       - descent_rate_m_s
+      - stability_mach
+      - cp_station_m
+      - static_margin_liftoff_cal
+      - static_margin_burnout_cal
       properties:
         apogee_agl_m:
           type:
@@ -2263,6 +2558,26 @@ components:
           - 'null'
           format: double
           description: Last burnout, s.
+        cg_burnout_station_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Centre of mass after the last burnout, m aft of the nose tip.
+        cg_liftoff_station_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Centre of mass at liftoff, m aft of the nose tip.
+        cp_station_m:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The centre of pressure at each of them, m aft of the nose tip.
         descent_rate_m_s:
           type: array
           items:
@@ -2323,6 +2638,12 @@ components:
           - 'null'
           format: double
           description: North of the pad at landing, m.
+        liftoff_mass_kg:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'The stability report (docs/aerodynamics.md): mass at liftoff, kg.'
         max_accel_m_s2:
           type: number
           format: double
@@ -2351,12 +2672,36 @@ components:
           - 'null'
           format: double
           description: Rail exit time, s.
+        stability_mach:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The Mach numbers the next three lists are given at.
+        static_margin_burnout_cal:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The static margin after burnout at each of them, calibres.
         static_margin_cal:
           type:
           - number
           - 'null'
           format: double
           description: Static margin at liftoff, calibres.
+        static_margin_liftoff_cal:
+          type: array
+          items:
+            type:
+            - number
+            - 'null'
+            format: double
+          description: The static margin at liftoff at each of them, calibres.
         steps:
           type: integer
           format: int64
@@ -2365,6 +2710,12 @@ components:
         termination:
           $ref: '#/components/schemas/Termination'
           description: How it ended.
+        thrust_to_weight:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The average thrust of the motors lit at the start over the liftoff weight.
     SweepOutput:
       type: object
       description: What a sweep's stream carries.
@@ -2805,6 +3156,40 @@ components:
       enum:
       - si
       - imperial
+    WarningCode:
+      type: string
+      description: What a warning is about.
+      enum:
+      - static_margin_low
+      - static_margin_negative
+      - fins_past_aft_end
+      - rail_exit_speed_low
+      - thrust_to_weight_low
+    WarningLine:
+      type: object
+      description: |-
+        A design warning: it does not stop the flight. In a flight's stream, the design's warnings
+        come before the first line and a slow rail exit's after the `rail_exit` event.
+      required:
+      - code
+      - message
+      - value
+      - threshold
+      properties:
+        code:
+          $ref: '#/components/schemas/WarningCode'
+          description: What it is about.
+        message:
+          type: string
+          description: For a person.
+        threshold:
+          type: number
+          format: double
+          description: The threshold it is held to.
+        value:
+          type: number
+          format: double
+          description: The value found.
     WindSpec:
       oneOf:
       - type: object

@@ -3,6 +3,7 @@
 //! front door. The `hpr` binary is in `main.rs`.
 #![warn(missing_docs)]
 
+pub mod aero;
 pub mod examples;
 pub mod output;
 pub mod request;

@@ -117,6 +117,25 @@ enum Command {
         #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
         max_input_bytes: u64,
     },
+    /// Print the rocket's aerodynamic coefficients against Mach and angle of attack as NDJSON
+    /// (the body of `POST /aerodynamics`'s answer): a stability line, any warning lines, then
+    /// a coefficients line per Mach number and angle. Warnings also go to stderr.
+    Aero {
+        /// The flight description (JSON).
+        file: Option<std::path::PathBuf>,
+        /// Tabulate an embedded example instead (see `hpr examples`).
+        #[arg(long, conflicts_with = "file")]
+        example: Option<String>,
+        /// Mach numbers, each in [0, 5) (default 0.05 … 3).
+        #[arg(long, num_args = 1.., value_delimiter = ',')]
+        mach: Vec<f64>,
+        /// Angles of attack, degrees, each in [0, 90] (default 0 and 2).
+        #[arg(long, num_args = 1.., value_delimiter = ',', allow_negative_numbers = true)]
+        alpha_deg: Vec<f64>,
+        /// The largest flight file read, bytes.
+        #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
+        max_input_bytes: u64,
+    },
     /// List the embedded examples.
     Examples,
     /// Print an embedded example's JSON, to start from.
@@ -299,9 +318,29 @@ fn run(cli: Cli) -> Result<(), Failure> {
             sweep(file, threads, batch, quiet, format, units, max_input_bytes)
         }
         Command::Serve { settings } => serve(settings),
+        Command::Aero { file, example, mach, alpha_deg, max_input_bytes } => {
+            let flight = load(file, example, max_input_bytes)?;
+            let or_default = |v: Vec<f64>, d: &[f64]| if v.is_empty() { d.to_vec() } else { v };
+            let table = hpr_service::aero::AeroTable::new(
+                &flight,
+                or_default(mach, &hpr_service::aero::DEFAULT_MACH),
+                or_default(alpha_deg, &hpr_service::aero::DEFAULT_ALPHA_DEG),
+            )
+            .map_err(|e| format!("invalid flight or table: {e}"))?;
+            for w in table.warnings() {
+                eprintln!("hpr: warning: {}", w.message);
+            }
+            let mut out = BufWriter::new(stdout.lock());
+            out.write_all(table.ndjson().as_bytes()).map_err(output_error)?;
+            out.flush().map_err(output_error)
+        }
         Command::Fly { file, example, rows_every, format, units, max_rows, max_input_bytes } => {
             let flight = load(file, example, max_input_bytes)?;
             let sim = flight.build().map_err(|e| format!("invalid flight: {e}"))?;
+            // The design's warnings also on stderr (the stream carries them as lines).
+            for w in sim.design_warnings() {
+                eprintln!("hpr: warning: {}", w.message);
+            }
             if !(rows_every == 0.0 || (rows_every >= hpr_engine::sim::MIN_ROW_INTERVAL_S && rows_every.is_finite())) {
                 return Err("--rows-every: must be 0 (no rows) or a finite number of seconds, at least 1e-6".into());
             }

@@ -59,6 +59,13 @@ impl<F: FnMut(Vec<u8>) -> Result<(), String>> Recorder for Lines<'_, F> {
     fn event(&mut self, e: &Event) -> Result<(), RecorderStop> {
         self.watch()?;
         self.writer.event(&mut self.buf, &EventHead::of(&e.kind), &Row::of(&e.sample, self.site_h_m, &self.dry_cg));
+        // A slow exit from the rail is warned of after the event (the summary's speed: the
+        // centre of dry mass's).
+        if e.kind == hpr_engine::recorder::EventKind::RailExit {
+            if let Some(w) = hpr_engine::stability::rail_exit_warning(e.sample.velocity_of(&self.dry_cg).norm()) {
+                self.writer.warning(&mut self.buf, &w);
+            }
+        }
         self.flush()
     }
 }
@@ -87,6 +94,10 @@ pub fn fly<F: FnMut(Vec<u8>) -> Result<(), String>>(
         rows: 0,
         buf: Vec::new(),
     };
+    // The design's warnings go out before the flight's first line.
+    for w in sim.design_warnings() {
+        lines.writer.warning(&mut lines.buf, &w);
+    }
     let result = {
         let mut rec = SummaryRecorder::new(&sim, &mut lines);
         sim.run(&mut rec).map(|out| Summary::from(&rec.finish(&sim, &out)))

@@ -199,6 +199,9 @@ pub trait FlightWriter: Send {
     fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary);
     /// The end of a stream that failed after it started.
     fn error(&mut self, out: &mut Vec<u8>, message: &str);
+    /// A design warning (`hpr_engine::stability`): before the first event, or after the event
+    /// it is about. It does not stop the flight; a format without a place for it drops it.
+    fn warning(&mut self, _out: &mut Vec<u8>, _warning: &hpr_engine::stability::Warning) {}
 }
 
 /// Writes a sweep: runs in index order with progress where it falls, then the aggregate or an

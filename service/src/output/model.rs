@@ -334,6 +334,22 @@ record! {
         /// stage it was the last to open (at the next opening or at ground contact), m/s; null
         /// if it never opened, or opened together with the next.
         descent_rate_m_s: Vec<Option<f64>>,
+        /// The stability report (docs/aerodynamics.md): mass at liftoff, kg.
+        liftoff_mass_kg: Option<f64>,
+        /// The average thrust of the motors lit at the start over the liftoff weight.
+        thrust_to_weight: Option<f64>,
+        /// Centre of mass at liftoff, m aft of the nose tip.
+        cg_liftoff_station_m: Option<f64>,
+        /// Centre of mass after the last burnout, m aft of the nose tip.
+        cg_burnout_station_m: Option<f64>,
+        /// The Mach numbers the next three lists are given at.
+        stability_mach: Vec<Option<f64>>,
+        /// The centre of pressure at each of them, m aft of the nose tip.
+        cp_station_m: Vec<Option<f64>>,
+        /// The static margin at liftoff at each of them, calibres.
+        static_margin_liftoff_cal: Vec<Option<f64>>,
+        /// The static margin after burnout at each of them, calibres.
+        static_margin_burnout_cal: Vec<Option<f64>>,
     }
 }
 
@@ -367,6 +383,14 @@ impl Summary {
             landing_longitude_deg: None,
             impact_vertical_speed_m_s: None,
             descent_rate_m_s: vec![None; parachutes],
+            liftoff_mass_kg: None,
+            thrust_to_weight: None,
+            cg_liftoff_station_m: None,
+            cg_burnout_station_m: None,
+            stability_mach: vec![None; hpr_engine::stability::STABILITY_MACH.len()],
+            cp_station_m: vec![None; hpr_engine::stability::STABILITY_MACH.len()],
+            static_margin_liftoff_cal: vec![None; hpr_engine::stability::STABILITY_MACH.len()],
+            static_margin_burnout_cal: vec![None; hpr_engine::stability::STABILITY_MACH.len()],
         }
     }
 }
@@ -399,6 +423,14 @@ impl From<&engine::Summary> for Summary {
             landing_longitude_deg: s.landing_lat_lon_deg.map(|p| p.1),
             impact_vertical_speed_m_s: s.impact_vertical_speed_m_s,
             descent_rate_m_s: s.descent_rate_m_s.clone(),
+            liftoff_mass_kg: s.liftoff_mass_kg,
+            thrust_to_weight: s.thrust_to_weight,
+            cg_liftoff_station_m: s.cg_liftoff_station_m,
+            cg_burnout_station_m: s.cg_burnout_station_m,
+            stability_mach: s.stability_mach.clone(),
+            cp_station_m: s.cp_station_m.clone(),
+            static_margin_liftoff_cal: s.static_margin_liftoff_cal.clone(),
+            static_margin_burnout_cal: s.static_margin_burnout_cal.clone(),
         }
     }
 }

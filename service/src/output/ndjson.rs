@@ -65,6 +65,17 @@ impl FlightWriter for Ndjson {
     fn error(&mut self, out: &mut Vec<u8>, message: &str) {
         error_line(out, message);
     }
+
+    fn warning(&mut self, out: &mut Vec<u8>, warning: &hpr_engine::stability::Warning) {
+        #[derive(serde::Serialize)]
+        struct Line {
+            r#type: &'static str,
+            #[serde(flatten)]
+            warning: crate::aero::WarningLine,
+        }
+        json(out, &Line { r#type: "warning", warning: warning.into() });
+        out.push(b'\n');
+    }
 }
 
 impl SweepWriter for Ndjson {

@@ -424,6 +424,7 @@ pub fn app(state: AppState) -> Router {
     let mut api = Router::new()
         .route("/flights", post(post_flight))
         .route("/sweeps", post(post_sweep))
+        .route("/aerodynamics", post(post_aerodynamics))
         .route("/examples", get(get_examples))
         .route("/examples/{name}", get(get_example))
         .route("/healthz", get(healthz))
@@ -573,6 +574,55 @@ async fn spawn_job(
         Ok(Ok(())) => Ok(stream_body(rx, format)),
         Ok(Err(e)) => Err(e),
         // The job panicked before it answered.
+        Err(_) => Err(ApiError::internal()),
+    }
+}
+
+/// The rocket's aerodynamic coefficients against Mach and angle of attack, as `hpr aero`
+/// prints them.
+#[utoipa::path(
+    post, path = "/aerodynamics", tag = "aerodynamics",
+    request_body = crate::aero::AeroRequest,
+    responses(
+        (status = 200, description = "NDJSON: one `stability` line, a `warning` line for each design warning, then a `coefficients` line for each Mach number and angle (Mach outer, angle inner), at ISA sea level. The same bytes as `hpr aero`.", content_type = "application/x-ndjson", body = crate::aero::AeroLine),
+        (status = 400, description = "Malformed JSON", body = error::ErrorBody),
+        (status = 408, description = "The body did not arrive in time", body = error::ErrorBody),
+        (status = 413, description = "Body too large", body = error::ErrorBody),
+        (status = 415, description = "The body is not declared as JSON", body = error::ErrorBody),
+        (status = 422, description = "A value is wrong; `path` names it", body = error::ErrorBody),
+        (status = 503, description = "Every flight slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
+    )
+)]
+pub async fn post_aerodynamics(
+    State(state): State<AppState>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
+    aero_table(&state, &headers, body).await.map_err(|e| state.reject(e))
+}
+
+/// Checks and tabulates on a thread of its own (a flight slot: building the computed model is
+/// a flight's set-up), answering with the whole table at once (it is small and quick).
+async fn aero_table(state: &AppState, headers: &HeaderMap, body: Body) -> Result<Response, ApiError> {
+    let body = read_body(state, headers, body).await?;
+    let req: crate::aero::AeroRequest = parse_body(&body)?;
+    let permit = slot(state, &state.0.flights, "flight")?;
+    let (tx, rx) = oneshot::channel();
+    std::thread::Builder::new()
+        .name("aero".into())
+        .spawn(move || {
+            let _permit = permit;
+            let _ = tx.send(contain(|| req.check().map(|t| t.ndjson())));
+        })
+        .map_err(|_| ApiError::busy("flight", state.0.settings.retry_after_s))?;
+    match rx.await {
+        Ok(Ok(Ok(text))) => Ok(([(header::CONTENT_TYPE, "application/x-ndjson")], text).into_response()),
+        Ok(Ok(Err(e))) => Err(e.into()),
+        Ok(Err(panic)) => {
+            state.0.metrics.panicked();
+            tracing::error!(panic = %clip(&panic, 500), "the table panicked");
+            Err(ApiError::internal())
+        }
         Err(_) => Err(ApiError::internal()),
     }
 }

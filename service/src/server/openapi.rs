@@ -30,6 +30,8 @@ pub struct ErrorLineSchema {
 /// One line of a flight's stream, told by its `type`.
 #[derive(Serialize, utoipa::ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
+// The schema's type only: never built, so its variants' sizes do not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum FlightStreamLine {
     /// An event.
     Event(EventSchema),
@@ -39,6 +41,8 @@ pub enum FlightStreamLine {
     Summary(Summary),
     /// The last line of a stream that failed.
     Error(ErrorLineSchema),
+    /// A design warning: before the first line, or after the `rail_exit` event it is about.
+    Warning(crate::aero::WarningLine),
 }
 
 /// One run of a sweep.
@@ -106,13 +110,14 @@ pub struct FeatureCollection {
     paths(
         super::post_flight,
         super::post_sweep,
+        super::post_aerodynamics,
         super::get_examples,
         super::get_example,
         super::healthz,
         super::readyz,
         super::get_metrics,
     ),
-    components(schemas(super::error::ErrorBody, FlightStreamLine, SweepStreamLine, Summary))
+    components(schemas(super::error::ErrorBody, FlightStreamLine, SweepStreamLine, Summary, crate::aero::AeroLine))
 )]
 pub struct ApiDoc;
 

@@ -150,6 +150,7 @@ impl Flight {
             aero,
             guides,
             aft_end_station_m: airframe.aft_end_station_m(),
+            fins_past_aft_end_m: airframe.fins_past_aft_end_m(),
         };
         vehicle.validate().map_err(|e| match e {
             hpr_engine::vehicle::VehicleError::Invalid { field, reason } => err(format!("vehicle.{field}"), reason),
