@@ -14,7 +14,7 @@ fn body() -> String {
         "overrides": {"/settings/tolerance": 1e-5},
         "dispersion": {
             "/rocket/components/2/mass_kg": {"normal": {"std": 0.05}, "scale": "relative"},
-            "/rocket/aerodynamics/power_off_drag": {"triangular": {"low": -0.05, "mode": 0.0, "high": 0.08}},
+            "/rocket/aerodynamics/drag_factor": {"triangular": {"low": -0.05, "mode": 0.0, "high": 0.08}},
             "/parachutes/0/cd_s_m2": {"choices": [1.0, 1.2, 1.4], "scale": "value"},
             "launch.inclination_deg": {"uniform": {"low": -2, "high": 1}},
             "wind.east_m_s": {"normal": {"mean": 2, "std": 1.5}}

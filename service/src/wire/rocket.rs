@@ -497,13 +497,13 @@ pub struct AeroSpec {
     pub power_on_drag: Option<CdSpec>,
     /// A multiplier on the drag, declared or computed (default 1): a sweep disperses a real
     /// curve by dispersing this one factor.
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(default = "one")]
     pub drag_factor: f64,
     /// The normal-force model (default `computed`).
     #[serde(default)]
     pub normal_force: NormalForceSpec,
     /// A multiplier on the normal force, computed or declared (default 1).
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    #[serde(default = "one")]
     pub normal_force_factor: f64,
     /// Body lift (tubes, noses and transitions, growing with sin²α) in the computed normal
     /// force (default true); RocketPy has none.
@@ -517,9 +517,6 @@ pub struct AeroSpec {
 
 fn one() -> f64 {
     1.0
-}
-fn is_one(v: &f64) -> bool {
-    *v == 1.0
 }
 fn yes() -> bool {
     true
