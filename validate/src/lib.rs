@@ -9,6 +9,7 @@
 //! [`report::compare`] puts each metric beside RocketPy's with its tolerance.
 #![warn(missing_docs)]
 
+pub mod computed;
 pub mod measure;
 pub mod openrocket;
 pub mod openrocket_compare;

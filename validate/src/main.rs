@@ -9,6 +9,10 @@
 //! compared is a line naming the field and the reason (on stderr), the others still fly, and the
 //! exit code is then 2.
 //!
+//! `hpr-validate rocketpy --cases DIR --drag computed [--json]` flies every case on hpr's own
+//! aerodynamics and puts its apogee beside RocketPy's on the drag the example ships, and the
+//! measured one where DIR has `measured_data_summary.json` (reported, not scored).
+//!
 //! `hpr-validate real-flights --cases DIR [--json | --markdown] [--computed-drag]` puts hpr's
 //! apogee beside RocketPy's and the measured one for every case with a measured apogee
 //! (`docs/real-flights.md`).
@@ -33,6 +37,15 @@ struct Cli {
     command: Command,
 }
 
+/// The drag the RocketPy cases fly.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum DragChoice {
+    /// RocketPy's own (the whole-flight comparison).
+    Declared,
+    /// hpr's computed aerodynamics.
+    Computed,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Fly RocketPy 1.13.0's example cases and compare with its results.
@@ -50,6 +63,11 @@ enum Command {
         /// (the JSON `hpr fly` reads; it holds the reference data, so keep it out of the repository).
         #[arg(long, value_name = "DIR")]
         dump_flights: Option<PathBuf>,
+        /// `computed`: fly every case on hpr's own aerodynamics (no declared drag, the computed
+        /// normal force) and put its apogee beside RocketPy's on the shipped drag and the
+        /// measured one where the folder has it (reported, not scored).
+        #[arg(long, value_enum, default_value_t = DragChoice::Declared)]
+        drag: DragChoice,
     },
     /// hpr's apogee against the measured one and RocketPy's, for every case with a measured apogee.
     RealFlights {
@@ -82,7 +100,27 @@ enum Command {
 
 fn run(cli: Cli) -> anyhow::Result<bool> {
     match cli.command {
-        Command::Rocketpy { cases, json, markdown, dump_flights } => {
+        Command::Rocketpy { cases, json, markdown, drag: DragChoice::Computed, .. } => {
+            let (rows, failures) = hpr_validate::computed::run(&cases)
+                .with_context(|| format!("flying the cases in {} on computed aerodynamics", cases.display()))?;
+            anyhow::ensure!(!rows.is_empty() || !failures.is_empty(), "no <case>_inputs.json in {}", cases.display());
+            let mut out = std::io::stdout().lock();
+            if json {
+                for r in &rows {
+                    writeln!(out, "{}", serde_json::to_string(r)?)?;
+                }
+                for f in &failures {
+                    eprintln!("{f}");
+                }
+            } else {
+                let _ = markdown;
+                write!(out, "{}", hpr_validate::computed::markdown(&rows, &failures))?;
+            }
+            out.flush()?;
+            anyhow::ensure!(failures.is_empty(), "{} cases could not be flown", failures.len());
+            Ok(true)
+        }
+        Command::Rocketpy { cases, json, markdown, dump_flights, .. } => {
             if let Some(d) = &dump_flights {
                 std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
             }
