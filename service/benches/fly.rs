@@ -6,6 +6,12 @@
 //!   summary computed (what `hpr fly --format summary` does, less the printing);
 //! - `hpr98-l/ndjson_rows_0.1s`: the whole NDJSON stream, rows every 0.1 s, into a `Vec<u8>`.
 //!
+//! - `aero/computed`, `aero/declared_drag`, `aero/declared_rocketpy`: the engine alone on the
+//!   same rocket with its computed drag and normal force, with a declared drag table (the
+//!   computed drag sampled at sea level) and the computed normal force, and with that table and
+//!   RocketPy's normal force (the model a flight had before the drag was computed): what the
+//!   computed aerodynamics cost (docs/perf.md).
+//!
 //! Short samples, as in the engine's benchmark: `cargo bench -p hpr-service` takes about
 //! fifteen seconds after the build.
 
@@ -47,6 +53,26 @@ fn bench_fly(c: &mut Criterion) {
             out
         })
     });
+    g.finish();
+
+    // The same rocket on a declared table: its computed C_D sampled every 0.01 in Mach at sea
+    // level, power on the same as off, so the flights are near the same.
+    let computed = sim.clone();
+    let air = hpr_engine::aero::report::ReportAir::default();
+    let aero = &computed.vehicle.aero;
+    let mach: Vec<f64> = (0..=300).map(|i| f64::from(i) / 100.0).collect();
+    let cd: Vec<f64> = mach.iter().map(|&m| aero.coefficients(m, 0.0, 1.0, &air).cd_total).collect();
+    let table = hpr_engine::aero::MachTable::new("cd", mach, cd).expect("a table");
+    let mut declared = computed.clone();
+    declared.vehicle.aero.drag = hpr_engine::aero::Drag::declared(table);
+    let mut flight = examples::flight("hpr98-l").unwrap();
+    flight.rocket.aerodynamics.normal_force = hpr_service::wire::NormalForceSpec::Rocketpy;
+    let mut rocketpy = flight.build().unwrap();
+    rocketpy.vehicle.aero.drag = declared.vehicle.aero.drag.clone();
+    let mut g = c.benchmark_group("aero");
+    g.bench_function("computed", |b| b.iter(|| computed.run(&mut Discard).unwrap()));
+    g.bench_function("declared_drag", |b| b.iter(|| declared.run(&mut Discard).unwrap()));
+    g.bench_function("declared_rocketpy", |b| b.iter(|| rocketpy.run(&mut Discard).unwrap()));
     g.finish();
 }
 
