@@ -319,7 +319,11 @@ fn val_rocketpy_computed_normal_force_without_body_lift() {
                     continue;
                 }
                 let (ours, x) = lift.surface_at(k, mach);
-                assert!(rel(ours, cla * area_ratio) < REL_TOL, "{name} surface {k} at Mach {mach}: {ours} vs {}", cla * area_ratio);
+                assert!(
+                    rel(ours, cla * area_ratio) < REL_TOL,
+                    "{name} surface {k} at Mach {mach}: {ours} vs {}",
+                    cla * area_ratio
+                );
                 let cp = case.station(z_of(t)) + num(t, "cpz");
                 assert!((x - cp).abs() < REL_TOL * cp.abs().max(1.0), "{name} surface {k}: CP {x} vs {cp}");
             }
