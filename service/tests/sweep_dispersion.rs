@@ -81,7 +81,8 @@ fn std_apogee(agg: &Value) -> f64 {
 /// dispersing the constant itself by 8 %: the same draw (the one key's first word of each
 /// run's stream) gives c·(1 + d) either way, so the apogees and their spread agree to the last
 /// bit; 1e-12 allows only rounding. And on the example's real table, dispersing each point on
-/// its own under-disperses the apogee, as the issue measured (σ 94 m against 214 m): here
+/// its own under-disperses the apogee (the table the example declared before it flew on computed
+/// aerodynamics), as the issue measured (σ 94 m against 214 m): here
 /// under 60 % of the coherent factor's spread.
 #[test]
 fn val_coherent_drag_factor_is_the_constant_cd_sweep() {
@@ -103,17 +104,22 @@ fn val_coherent_drag_factor_is_the_constant_cd_sweep() {
     assert!((a / b - 1.0).abs() < 1e-12, "apogee σ {a} m with the factor, {b} m with the constant");
     assert!(a > 50.0, "an 8 % drag spread moves the apogee: σ {a} m");
 
-    let real: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
-    let (_, coherent) = sweep(
-        json!({"example": "hpr98-l", "runs": n, "seed": 3, "dispersion": {"/rocket/aerodynamics/drag_factor": eight}}),
-    );
+    // The table the example declared before it flew on computed aerodynamics.
+    let mut real: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    real["rocket"]["aerodynamics"] = json!({
+        "power_off_drag": [[0.0, 0.48], [0.6, 0.46], [0.9, 0.52], [1.05, 0.70], [1.2, 0.66], [2.0, 0.52]],
+        "power_on_drag": [[0.0, 0.42], [0.6, 0.40], [0.9, 0.46], [1.05, 0.63], [1.2, 0.60], [2.0, 0.47]],
+        "normal_force": "rocketpy"
+    });
+    let (_, coherent) =
+        sweep(json!({"flight": real, "runs": n, "seed": 3, "dispersion": {"/rocket/aerodynamics/drag_factor": eight}}));
     let mut each = serde_json::Map::new();
     for which in ["power_off_drag", "power_on_drag"] {
         for k in 0..real["rocket"]["aerodynamics"][which].as_array().unwrap().len() {
             each.insert(format!("/rocket/aerodynamics/{which}/{k}/1"), eight.clone());
         }
     }
-    let (_, pointwise) = sweep(json!({"example": "hpr98-l", "runs": n, "seed": 3, "dispersion": each}));
+    let (_, pointwise) = sweep(json!({"flight": real, "runs": n, "seed": 3, "dispersion": each}));
     let (c, p) = (std_apogee(&coherent), std_apogee(&pointwise));
     eprintln!("apogee σ: coherent factor {c:.1} m, each point alone {p:.1} m, constant-C_D {b:.1} m");
     assert!(p < 0.6 * c, "each point alone σ {p} m, one factor σ {c} m");

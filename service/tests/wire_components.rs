@@ -82,7 +82,7 @@ fn regress_component_errors_name_the_field() {
     assert_eq!(build_err(v), "rocket.aerodynamics.drag_factor: must be > 0 and finite");
 
     let mut v = example();
-    v["rocket"]["aerodynamics"].as_object_mut().unwrap().remove("power_off_drag");
+    v["rocket"]["aerodynamics"] = json!({"power_on_drag": 0.4});
     assert_eq!(build_err(v), "rocket.aerodynamics.power_on_drag: needs power_off_drag as well");
 
     let mut v = example();
