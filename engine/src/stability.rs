@@ -6,8 +6,13 @@
 
 use crate::sim::Simulation;
 
-/// The Mach numbers the static margin is reported at.
-pub const STABILITY_MACH: [f64; 11] = [0.1, 0.3, 0.5, 0.8, 0.9, 1.0, 1.1, 1.2, 1.5, 2.0, 3.0];
+/// The Mach numbers the static margin is reported at: Mach 0 first (the static margin RocketPy
+/// reports), then through the transonic region to Mach 3.
+pub const STABILITY_MACH: [f64; 12] = [0.0, 0.1, 0.3, 0.5, 0.8, 0.9, 1.0, 1.1, 1.2, 1.5, 2.0, 3.0];
+
+/// The Mach number of the liftoff margin the warnings hold to a calibre: 0.3, about where a
+/// high-power rocket leaves the rail (OpenRocket's stability readout is at the launch speed).
+pub const WARNING_MACH: f64 = 0.3;
 
 /// A static margin below this, calibres, is warned of (OpenRocket's "marginal stability").
 pub const MIN_STATIC_MARGIN_CAL: f64 = 1.0;
@@ -102,7 +107,8 @@ impl Simulation {
     pub fn design_warnings(&self) -> Vec<Warning> {
         let r = self.stability();
         let mut out = Vec::new();
-        if let Some(Some(sm)) = r.static_margin_liftoff_cal.get(1) {
+        let at = STABILITY_MACH.iter().position(|&m| m == WARNING_MACH).expect("listed");
+        if let Some(Some(sm)) = r.static_margin_liftoff_cal.get(at) {
             if *sm < 0.0 {
                 out.push(Warning {
                     code: WarningCode::StaticMarginNegative,

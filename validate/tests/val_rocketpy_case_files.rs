@@ -210,3 +210,44 @@ fn regress_airfoil_as_file_or_points_gives_the_same_slope() {
     points.inputs["rocket"]["aerodynamic_surfaces"][fins]["airfoil"] = table;
     assert_eq!(slope(&points), loaded);
 }
+
+/// The stability report on each converted case (variant `a`, RocketPy's normal force) against
+/// the numbers RocketPy prints for the same rocket. The liftoff mass is the same sum of the same
+/// inputs, and the thrust-to-weight RocketPy's average thrust (total impulse over burn time, the
+/// same knots) over that weight at standard gravity: 1e-12 relative allows rounding (measured
+/// 2e-16). The static margins at Mach 0 share RocketPy's slopes and stations (ADR 0009): at
+/// liftoff to 1e-12 calibre (measured 1.3e-13); at burnout to 1e-8 (measured 3.4e-9: RocketPy's
+/// centre of mass there is of its motor's sampled time series, hpr's of the motor's dry centre),
+/// far inside the 0.1 calibre.
+#[test]
+fn val_rocketpy_stability_report() {
+    for name in ["calisto", "ndrt2020", "prometheus2022", "valetudo"] {
+        let inputs: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(cases_dir().join(format!("{name}_inputs.json"))).unwrap())
+                .unwrap();
+        let r = &inputs["rocket"];
+        let num = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{name}: no {k}"));
+        let sim = convert(name, DragVariant::A).flight.build().expect("builds");
+        let s = sim.stability();
+        assert_eq!(hpr_engine::stability::STABILITY_MACH[0], 0.0);
+        let m0 = num(r, "total_mass_t0_kg");
+        assert!((s.liftoff_mass_kg / m0 - 1.0).abs() < 1e-12, "{name}: liftoff mass {} vs {m0}", s.liftoff_mass_kg);
+        let lift = s.static_margin_liftoff_cal[0].expect("a margin");
+        let burnt = s.static_margin_burnout_cal[0].expect("a margin");
+        let (l0, b0) = (num(r, "static_margin_t0_cal"), num(r, "static_margin_burnout_cal"));
+        eprintln!(
+            "{name}: margin differences at liftoff {:e}, at burnout {:e}; mass {:e}, T/W {:e}",
+            lift - l0,
+            burnt - b0,
+            s.liftoff_mass_kg / m0 - 1.0,
+            s.thrust_to_weight.unwrap() / (num(&r["motor"], "average_thrust_N") / (m0 * 9.806_65)) - 1.0
+        );
+        assert!((lift - l0).abs() < 1e-12, "{name}: liftoff margin {lift} vs RocketPy's {l0}");
+        assert!((burnt - b0).abs() < 1e-8, "{name}: burnout margin {burnt} vs RocketPy's {b0}");
+        assert!(burnt > lift, "{name}: the centre of mass moves forward as the propellant burns");
+        let motor = &r["motor"];
+        let tw = num(motor, "average_thrust_N") / (m0 * 9.806_65);
+        let ours = s.thrust_to_weight.expect("a motor lit at the start");
+        assert!((ours / tw - 1.0).abs() < 1e-12, "{name}: thrust-to-weight {ours} vs {tw}");
+    }
+}
