@@ -126,11 +126,11 @@ enum Command {
         /// Tabulate an embedded example instead (see `hpr examples`).
         #[arg(long, conflicts_with = "file")]
         example: Option<String>,
-        /// Mach numbers, each in [0, 5) (default 0.05 … 3).
-        #[arg(long, num_args = 1.., value_delimiter = ',')]
+        /// Mach numbers, comma-separated, each in [0, 5) (default 0.05 … 3).
+        #[arg(long, value_delimiter = ',')]
         mach: Vec<f64>,
-        /// Angles of attack, degrees, each in [0, 90] (default 0 and 2).
-        #[arg(long, num_args = 1.., value_delimiter = ',', allow_negative_numbers = true)]
+        /// Angles of attack, degrees, comma-separated, each in [0, 90] (default 0 and 2).
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         alpha_deg: Vec<f64>,
         /// The largest flight file read, bytes.
         #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
