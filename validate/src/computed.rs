@@ -40,6 +40,13 @@ impl Row {
     pub fn vs_measured_pct(&self) -> Option<f64> {
         self.measured_apogee_m_agl.map(|m| 100.0 * (self.hpr_computed_apogee_m_agl - m) / m)
     }
+    /// RocketPy's (on the shipped drag) − measured, over measured, percent.
+    pub fn rocketpy_vs_measured_pct(&self) -> Option<f64> {
+        match (self.rocketpy_shipped_apogee_m_agl, self.measured_apogee_m_agl) {
+            (Some(r), Some(m)) => Some(100.0 * (r - m) / m),
+            _ => None,
+        }
+    }
 }
 
 fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
@@ -102,18 +109,19 @@ fn m(v: Option<f64>) -> String {
 /// The rows as a Markdown table.
 pub fn markdown(rows: &[Row], failures: &[Failure]) -> String {
     let mut out = String::from(
-        "| case | environment | hpr, computed (m) | RocketPy, shipped drag (m) | hpr vs RocketPy | measured (m) | hpr vs measured |\n|---|---|---|---|---|---|---|\n",
+        "| case | environment | hpr, computed (m) | RocketPy, shipped drag (m) | hpr vs RocketPy | measured (m) | hpr vs measured | RocketPy vs measured |\n|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "| {} | {} | {:.1} | {} | {} | {} | {} |\n",
+            "| {} | {} | {:.1} | {} | {} | {} | {} | {} |\n",
             r.case,
             r.environment,
             r.hpr_computed_apogee_m_agl,
             m(r.rocketpy_shipped_apogee_m_agl),
             pct(r.vs_rocketpy_pct()),
             m(r.measured_apogee_m_agl),
-            pct(r.vs_measured_pct())
+            pct(r.vs_measured_pct()),
+            pct(r.rocketpy_vs_measured_pct())
         ));
     }
     for f in failures {

@@ -341,3 +341,44 @@ fn val_real_flights_fly_on_computed_drag() {
         eprintln!("{s:?}");
     }
 }
+
+/// `hpr-validate rocketpy --drag computed` on the real-flight folder: every case and environment
+/// flies on hpr's own aerodynamics, each beside RocketPy's apogee on the shipped drag (where the
+/// folder has its `a` results) and the measured one. `real-flights --computed-drag` flies the
+/// same conversion on the same computed drag but keeps RocketPy's normal force; the two models
+/// differ by the body lift and the fins at their own roll positions, which a stable rocket flying
+/// at small angles feels only through its weathercocking: the apogees agree within 0.2 %
+/// (measured at most 0.087 %, NDRT 2020). The measured errors are held to the same 15 % as there
+/// (argued above). The binary prints one table line per row.
+#[test]
+fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
+    let (rows, failures) = hpr_validate::computed::run(&cases_dir()).expect("the folder reads");
+    assert!(failures.is_empty(), "{failures:?}");
+    let (real_rows, _) = real::run(&cases_dir(), &[DragSource::Computed]).expect("the report runs");
+    let measured = real::measured(&cases_dir()).expect("measured");
+    for (name, _) in &measured {
+        assert!(rows.iter().any(|r| &r.case == name), "{name} not flown");
+    }
+    for r in &real_rows {
+        let env = if r.weather == Weather::Real { "real" } else { "calm" };
+        let ours = rows.iter().find(|x| x.case == r.case && x.environment == env).expect("the same environment");
+        let d = ours.hpr_computed_apogee_m_agl / r.hpr_apogee_m_agl.unwrap() - 1.0;
+        eprintln!("{} {env}: computed normal force against RocketPy's, apogee {d:e}", r.case);
+        assert!(d.abs() < 2e-3, "{} {env}: {d:e}", r.case);
+        assert_eq!(ours.measured_apogee_m_agl, Some(r.measured_apogee_m_agl));
+        assert_eq!(ours.rocketpy_shipped_apogee_m_agl, r.rocketpy_apogee_m_agl, "{} {env}", r.case);
+    }
+    for r in &rows {
+        let e = r.vs_measured_pct().expect("every case here was measured");
+        assert!(e.abs() < 15.0, "{} {}: {e:+.2}%", r.case, r.environment);
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"))
+        .args(["rocketpy", "--cases"])
+        .arg(cases_dir())
+        .args(["--drag", "computed"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| case")).count(), rows.len(), "{text}");
+}
