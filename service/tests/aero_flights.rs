@@ -23,15 +23,34 @@ fn build(v: &Value) -> hpr_engine::sim::Simulation {
 }
 
 /// Both examples describe their rockets by their components alone, and fly to the ground on
-/// the computed drag and normal force.
+/// the computed drag and normal force. Each lands within 1.5 % of the apogee it reaches on its
+/// own drag tabulated (`hpr aero`'s C_D at ISA sea level every 0.01 in Mach, declared as
+/// `power_off_drag`): the flight's drag differs from that table only by the skin friction's
+/// Reynolds number at height (the air a quarter thinner at 2.7 km raises C_f about 2 %, on the
+/// two thirds of the drag that is friction: lower) and by the burning nozzle's exit taken off
+/// the base during the burn (higher); measured +0.45 % (hpr98-l) and +0.43 % (hpr54-j). A drag
+/// path that lost a term or applied one twice would be off by several percent.
 #[test]
 fn regress_examples_fly_on_computed_aerodynamics() {
     for name in examples::names() {
-        let sim = build(&example(name));
+        let v = example(name);
+        let sim = build(&v);
         assert!(matches!(sim.vehicle.aero.drag, Drag::Computed(_)), "{name} declares its drag");
         let s = hpr_service::stream::summary(&sim).unwrap();
         assert_eq!(s.termination.to_string(), "ground_hit", "{name}");
-        assert!(s.apogee_agl_m.unwrap() > 500.0, "{name}");
+        let air = hpr_engine::aero::report::ReportAir::default();
+        let table: Vec<[f64; 2]> = (0..=300)
+            .map(|i| {
+                let m = f64::from(i) / 100.0;
+                [m, sim.vehicle.aero.coefficients(m, 0.0, 1.0, &air).cd_total]
+            })
+            .collect();
+        let mut declared = v.clone();
+        declared["rocket"]["aerodynamics"] = json!({"power_off_drag": table});
+        let d = hpr_service::stream::summary(&build(&declared)).unwrap();
+        let (a, b) = (s.apogee_agl_m.unwrap(), d.apogee_agl_m.unwrap());
+        eprintln!("{name}: apogee {a:.1} m computed, {b:.1} m on its own table ({:+.3} %)", 100.0 * (a / b - 1.0));
+        assert!((a / b - 1.0).abs() < 0.015, "{name}: {a} m against {b} m");
     }
 }
 
