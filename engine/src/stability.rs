@@ -2,7 +2,7 @@
 //! centre of mass at liftoff and at burnout, the centre of pressure and static margin against
 //! Mach, the liftoff mass and thrust-to-weight, and OpenRocket users' rules of thumb with their
 //! thresholds (a static margin of at least one calibre, fins ending at the body, 15 m/s off the
-//! rail, a thrust-to-weight of 5).
+//! rail, a thrust-to-weight of 5). What each is taken at: ADR 0029, docs/aerodynamics.md.
 
 use crate::sim::Simulation;
 
