@@ -394,6 +394,11 @@ components:
         landing:
           $ref: '#/components/schemas/Landing'
           description: Landing points.
+        limits:
+          oneOf:
+          - $ref: '#/components/schemas/LimitsAggregate'
+            description: The runs against the site's limits, when the request gives them.
+          - type: 'null'
         runs:
           type: integer
           format: int64
@@ -578,6 +583,21 @@ components:
             format: double
         description: '[[Mach, C_D], …].'
       description: 'A drag coefficient: a constant, or a table of [Mach, C_D] pairs (linear, constant beyond).'
+    CeilingSpec:
+      type: object
+      description: 'The ceiling: the apogee may not go above it.'
+      required:
+      - altitude_m
+      - datum
+      properties:
+        altitude_m:
+          type: number
+          format: double
+          description: 'The altitude, m (SI on the wire: 3,048 m is 10,000 ft).'
+        datum:
+          $ref: '#/components/schemas/Datum'
+          description: What it is measured from.
+      additionalProperties: false
     CoefficientsLine:
       type: object
       description: |-
@@ -698,6 +718,13 @@ components:
       - square
       - rounded
       - airfoil
+    Datum:
+      type: string
+      description: Where a ceiling's altitude is measured from.
+      enum:
+      - agl
+      - msl
+      - wgs84
     Ellipse:
       type: object
       description: One k-sigma landing ellipse.
@@ -1207,6 +1234,13 @@ components:
           - $ref: '#/components/schemas/Flight'
             description: The flight (give this or `example`).
           - type: 'null'
+        limits:
+          oneOf:
+          - $ref: '#/components/schemas/LimitsSpec'
+            description: |-
+              The site's limits (a waiver, a ceiling, keep-out areas): the summary says whether the
+              flight stayed inside them.
+          - type: 'null'
         output:
           $ref: '#/components/schemas/FlightOutput'
           description: What the stream carries.
@@ -1288,6 +1322,37 @@ components:
       - geojson
       - kml
       - svg
+    Fraction:
+      type: object
+      description: A fraction of runs, with its 95 % Wilson interval.
+      required:
+      - count
+      - of
+      properties:
+        count:
+          type: integer
+          format: int64
+          description: Runs counted.
+          minimum: 0
+        fraction:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: count / of.
+        of:
+          type: integer
+          format: int64
+          description: Out of these (the runs that landed, or that reached an apogee for the ceiling).
+          minimum: 0
+        wilson_95:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+          description: The 95 % Wilson score interval of the fraction, [low, high].
     FreeFormFinSetSpec:
       type: object
       description: |-
@@ -1360,6 +1425,54 @@ components:
           format: double
           description: Thickness, m.
       additionalProperties: false
+    Geometry:
+      oneOf:
+      - type: object
+        description: One polygon.
+        required:
+        - coordinates
+        - type
+        properties:
+          coordinates:
+            type: array
+            items:
+              type: array
+              items:
+                type: array
+                items:
+                  type: number
+                  format: double
+            description: Its rings.
+          type:
+            type: string
+            enum:
+            - Polygon
+      - type: object
+        description: Several.
+        required:
+        - coordinates
+        - type
+        properties:
+          coordinates:
+            type: array
+            items:
+              type: array
+              items:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+            description: Each polygon's rings.
+          type:
+            type: string
+            enum:
+            - MultiPolygon
+      description: |-
+        A GeoJSON polygon geometry (RFC 7946 §3.1.6–3.1.7): rings of [longitude, latitude]
+        positions (a third number, a height, is allowed and ignored), the first the outer boundary
+        and the others holes.
     GrainsSpec:
       type: object
       description: Grain data (RocketPy `SolidMotor`).
@@ -1433,6 +1546,57 @@ components:
       enum:
       - dormand_prince
       - rk4
+    KeepOutFraction:
+      type: object
+      description: The runs inside one keep-out area.
+      required:
+      - name
+      - inside
+      properties:
+        inside:
+          $ref: '#/components/schemas/Fraction'
+          description: Runs that landed inside it, of those that landed.
+        name:
+          type: string
+          description: The area's name.
+    KeepOutSpec:
+      oneOf:
+      - type: object
+        description: A Feature.
+        required:
+        - type
+        - geometry
+        properties:
+          geometry:
+            $ref: '#/components/schemas/Geometry'
+            description: The area.
+          properties:
+            type:
+            - object
+            - 'null'
+            description: '`name`, optional.'
+          type:
+            type: string
+            description: Always `Feature`.
+      - $ref: '#/components/schemas/Geometry'
+        description: A geometry.
+      description: |-
+        A keep-out area: a GeoJSON Feature with a polygon geometry (its `properties.name` names it),
+        or a bare polygon geometry.
+    KeepOutVerdict:
+      type: object
+      description: A flight against one keep-out area.
+      required:
+      - name
+      properties:
+        inside:
+          type:
+          - boolean
+          - 'null'
+          description: Landed inside it.
+        name:
+          type: string
+          description: The area's name.
     Landing:
       type: object
       description: The landing points' statistics.
@@ -1468,6 +1632,12 @@ components:
         north_m:
           $ref: '#/components/schemas/Stats'
           description: North of the pad, m.
+        pad_circle_99_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The radius of the smallest circle around the pad that holds 99 % of the landings, m.
     LaunchLugSpec:
       type: object
       description: |-
@@ -1539,6 +1709,53 @@ components:
           type: number
           format: double
           description: Rail length, m.
+      additionalProperties: false
+    LimitsAggregate:
+      type: object
+      description: A sweep against the site's limits.
+      required:
+      - keep_out
+      properties:
+        above_ceiling:
+          oneOf:
+          - $ref: '#/components/schemas/Fraction'
+            description: Runs whose apogee went above the ceiling.
+          - type: 'null'
+        ceiling_agl_m:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: The ceiling as a height above the pad, m.
+        keep_out:
+          type: array
+          items:
+            $ref: '#/components/schemas/KeepOutFraction'
+          description: Runs that landed inside each keep-out area.
+        outside_waiver:
+          oneOf:
+          - $ref: '#/components/schemas/Fraction'
+            description: Runs that landed outside the waiver.
+          - type: 'null'
+    LimitsSpec:
+      type: object
+      description: A site's limits, each optional.
+      properties:
+        ceiling:
+          oneOf:
+          - $ref: '#/components/schemas/CeilingSpec'
+            description: How high it may go.
+          - type: 'null'
+        keep_out:
+          type: array
+          items:
+            $ref: '#/components/schemas/KeepOutSpec'
+          description: Where it must not land.
+        waiver:
+          oneOf:
+          - $ref: '#/components/schemas/WaiverSpec'
+            description: Where the rocket may land.
+          - type: 'null'
       additionalProperties: false
     MassOverrideSpec:
       type: object
@@ -2345,6 +2562,11 @@ components:
           format: int64
           description: Run index, from 0.
           minimum: 0
+        limits:
+          oneOf:
+          - $ref: '#/components/schemas/Verdict'
+            description: The run against the site's limits, when the request gives them.
+          - type: 'null'
         sampled:
           type: object
           description: Dispersion key → the value this run used (for `wind.*`, the draw as applied).
@@ -2759,6 +2981,13 @@ components:
           - $ref: '#/components/schemas/Flight'
             description: The flight (give this or `example`).
           - type: 'null'
+        limits:
+          oneOf:
+          - $ref: '#/components/schemas/LimitsSpec'
+            description: |-
+              The site's limits: a waiver, a ceiling, keep-out areas. The aggregate counts the runs
+              outside, above or inside each.
+          - type: 'null'
         output:
           $ref: '#/components/schemas/SweepOutput'
           description: What the stream carries.
@@ -3156,6 +3385,69 @@ components:
       enum:
       - si
       - imperial
+    Verdict:
+      type: object
+      description: |-
+        A flight against the site's limits (`limits` of the request). Unknown (null) where the
+        flight did not land (waiver, keep-outs) or reach an apogee (ceiling).
+      required:
+      - stayed_inside
+      - keep_out
+      properties:
+        above_ceiling:
+          type:
+          - boolean
+          - 'null'
+          description: The apogee went above the ceiling.
+        inside_waiver:
+          type:
+          - boolean
+          - 'null'
+          description: Landed inside the waiver.
+        keep_out:
+          type: array
+          items:
+            $ref: '#/components/schemas/KeepOutVerdict'
+          description: Each keep-out area, in the request's order.
+        stayed_inside:
+          type: boolean
+          description: |-
+            It landed, inside the waiver (if one is given), below the ceiling (if one is given) and
+            in no keep-out area.
+    WaiverSpec:
+      oneOf:
+      - type: object
+        description: A circle.
+        required:
+        - circle
+        properties:
+          circle:
+            type: object
+            description: A circle.
+            required:
+            - radius_m
+            properties:
+              center_lon_lat_deg:
+                type:
+                - array
+                - 'null'
+                items:
+                  type: number
+                  format: double
+                description: 'Its centre, [longitude, latitude] degrees (default: the pad).'
+              radius_m:
+                type: number
+                format: double
+                description: Radius, m.
+      - type: object
+        description: A GeoJSON polygon.
+        required:
+        - polygon
+        properties:
+          polygon:
+            $ref: '#/components/schemas/Geometry'
+            description: A GeoJSON polygon.
+      description: The waiver's ground area.
     WarningCode:
       type: string
       description: What a warning is about.

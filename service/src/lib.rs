@@ -5,6 +5,7 @@
 
 pub mod aero;
 pub mod examples;
+pub mod limits;
 pub mod output;
 pub mod request;
 pub mod server;

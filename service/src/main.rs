@@ -110,6 +110,10 @@ enum Command {
         /// Units of the summary and the SVG plots (the other formats stay SI).
         #[arg(long, value_enum, default_value_t = output::Units::Si)]
         units: output::Units,
+        /// The site's limits (JSON: `waiver`, `ceiling`, `keep_out`, as a request's `limits`):
+        /// the summary says whether the flight stayed inside.
+        #[arg(long)]
+        limits: Option<std::path::PathBuf>,
         /// The most rows a flight may print.
         #[arg(long, default_value_t = 1_000_000)]
         max_rows: u64,
@@ -334,13 +338,22 @@ fn run(cli: Cli) -> Result<(), Failure> {
             out.write_all(table.ndjson().as_bytes()).map_err(output_error)?;
             out.flush().map_err(output_error)
         }
-        Command::Fly { file, example, rows_every, format, units, max_rows, max_input_bytes } => {
+        Command::Fly { file, example, rows_every, format, units, limits, max_rows, max_input_bytes } => {
             let flight = load(file, example, max_input_bytes)?;
             let sim = flight.build().map_err(|e| format!("invalid flight: {e}"))?;
             // The design's warnings also on stderr (the stream carries them as lines).
             for w in sim.design_warnings() {
                 eprintln!("hpr: warning: {}", w.message);
             }
+            let zones = match limits {
+                None => None,
+                Some(path) => {
+                    let text = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                    let spec: hpr_service::limits::LimitsSpec =
+                        hpr_service::request::parse_body(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+                    Some(spec.check("limits", &sim.env.earth).map_err(|e| format!("{}: {e}", path.display()))?)
+                }
+            };
             if !(rows_every == 0.0 || (rows_every >= hpr_engine::sim::MIN_ROW_INTERVAL_S && rows_every.is_finite())) {
                 return Err("--rows-every: must be 0 (no rows) or a finite number of seconds, at least 1e-6".into());
             }
@@ -350,12 +363,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 None => {
                     let summary = stream::summary(&sim).map_err(|e| format!("flight failed: {e}"))?;
                     writeln!(out, "{}", output::units::pretty(&summary, units)).map_err(output_error)?;
+                    if let Some(z) = &zones {
+                        let v = serde_json::to_string_pretty(&z.verdict(&summary)).expect("a verdict serializes");
+                        writeln!(out, "{v}").map_err(output_error)?;
+                    }
                 }
                 Some(f) => {
                     if units != output::Units::Si && f != output::Format::Svg {
                         return Err("--units imperial: for --format summary and svg; the data formats stay SI".into());
                     }
-                    let ctx = output::FlightContext { units, ..output::FlightContext::of(&sim) };
+                    let ctx = output::FlightContext { units, zones, ..output::FlightContext::of(&sim) };
                     let mut writer = f.flight_writer(ctx);
                     // The sink keeps the write's error, so that a closed pipe is told from a
                     // flight that failed.

@@ -301,6 +301,10 @@ pub struct FlightRequest {
     /// What the stream carries.
     #[serde(default)]
     pub output: FlightOutput,
+    /// The site's limits (a waiver, a ceiling, keep-out areas): the summary says whether the
+    /// flight stayed inside them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<crate::limits::LimitsSpec>,
 }
 
 /// A flight request checked and built, ready to fly.
@@ -316,6 +320,8 @@ pub struct CheckedFlight {
     pub format: Format,
     /// Units of the plots.
     pub units: Units,
+    /// The site's limits.
+    pub zones: Option<std::sync::Arc<crate::limits::Zones>>,
     /// Most rows.
     pub max_rows: u64,
 }
@@ -323,7 +329,7 @@ pub struct CheckedFlight {
 impl CheckedFlight {
     /// What the flight's writer is told before it starts.
     pub fn context(&self) -> FlightContext {
-        FlightContext { mask: self.mask, units: self.units, ..FlightContext::of(&self.sim) }
+        FlightContext { mask: self.mask, units: self.units, zones: self.zones.clone(), ..FlightContext::of(&self.sim) }
     }
 }
 
@@ -412,12 +418,14 @@ impl FlightRequest {
         self.output.check("output")?;
         let flight = resolve_flight(self.flight.as_ref(), self.example.as_deref(), &self.overrides)?;
         let sim = build_flight(&flight, limits)?;
+        let zones = self.limits.as_ref().map(|l| l.check("limits", &sim.env.earth)).transpose()?;
         Ok(CheckedFlight {
             sim,
             rows_every_s: self.output.rows(),
             mask: self.output.mask("output")?,
             format: self.output.format,
             units: self.output.units,
+            zones,
             max_rows: limits.max_rows,
         })
     }

@@ -103,7 +103,7 @@ pub fn fly<F: FnMut(Vec<u8>) -> Result<(), String>>(
         sim.run(&mut rec).map(|out| Summary::from(&rec.finish(&sim, &out)))
     };
     match &result {
-        Ok(s) => lines.writer.summary(&mut lines.buf, s),
+        Ok(s) => lines.writer.summary(&mut lines.buf, s, None),
         Err(e) => lines.writer.error(&mut lines.buf, &format!("flight failed: {e}")),
     }
     // The end goes out even after a failure; a sink that has failed fails again, harmlessly.

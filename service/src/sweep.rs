@@ -12,6 +12,7 @@
 //! docs/decisions/0013-sweep-determinism.md.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use hpr_engine::earth::Earth;
@@ -25,8 +26,9 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::limits::{pad_circle_m, LimitsSpec, Tally, Zones};
 pub use crate::output::{AggregateLine, Ellipse, Failed, Landing, ProgressLine, RunFailure, RunOutcome, Stats};
-use crate::output::{Format, Landings, Site, Summary, SweepContext, SweepWriter, Units};
+use crate::output::{Format, Landings, Outlines, Site, Summary, SweepContext, SweepWriter, Units};
 use crate::request::{build_flight_with_tolerance, flight_from_value, resolve_flight, FlightLimits};
 use crate::wire::{FieldError, Flight, SWEEP_TOLERANCE};
 
@@ -160,6 +162,10 @@ pub struct SweepRequest {
     /// What the stream carries.
     #[serde(default)]
     pub output: SweepOutput,
+    /// The site's limits: a waiver, a ceiling, keep-out areas. The aggregate counts the runs
+    /// outside, above or inside each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsSpec>,
 }
 
 /// The service's limits on a sweep.
@@ -235,6 +241,7 @@ pub struct SweepPlan {
     format: Format,
     units: Units,
     limits: FlightLimits,
+    zones: Option<Arc<Zones>>,
 }
 
 fn finite(path: &str, v: f64) -> Result<f64, FieldError> {
@@ -365,7 +372,6 @@ impl SweepRequest {
         }
         Ok(SweepPlan {
             base_doc,
-            base,
             params,
             runs: self.runs,
             seed: self.seed,
@@ -373,6 +379,8 @@ impl SweepRequest {
             format: self.output.format,
             units: self.output.units,
             limits: limits.flight,
+            zones: self.limits.as_ref().map(|l| l.check("limits", &base.env.earth)).transpose()?,
+            base,
         })
     }
 }
@@ -610,6 +618,8 @@ impl SweepPlan {
             site: Site::of(&self.base.env.earth),
             keys: self.params.iter().map(|p| p.key.clone()).collect(),
             parachutes: self.base.parachutes.len(),
+            zones: self.zones.as_ref().map(|z| (z.clone(), Outlines::of(z, &self.base.env.earth))),
+            earth: Some(self.base.env.earth.clone()),
         })
     }
 
@@ -623,7 +633,7 @@ impl SweepPlan {
         let mut rng = run_rng(self.seed, index);
         let mut sampled = BTreeMap::new();
         if self.params.is_empty() {
-            return RunOutcome { index, sampled, result: self.fly(&self.base, cancel) };
+            return self.outcome(index, sampled, self.fly(&self.base, cancel));
         }
         let mut doc = self.base_doc.clone();
         for p in &self.params {
@@ -669,7 +679,15 @@ impl SweepPlan {
             Ok(sim) => self.fly(&sim, cancel),
             Err(e) => Err(RunFailure { cause: "invalid_flight", message: e.to_string() }),
         };
-        RunOutcome { index, sampled, result }
+        self.outcome(index, sampled, result)
+    }
+
+    fn outcome(&self, index: u64, sampled: BTreeMap<String, f64>, result: Result<Summary, RunFailure>) -> RunOutcome {
+        let verdict = match (&self.zones, &result) {
+            (Some(z), Ok(s)) => Some(z.verdict(s)),
+            _ => None,
+        };
+        RunOutcome { index, sampled, result, verdict }
     }
 
     fn fly(&self, sim: &Simulation, cancel: &(dyn Fn() -> bool + Sync)) -> Result<Summary, RunFailure> {
@@ -724,6 +742,7 @@ pub fn stats(xs: &[f64]) -> Stats {
 /// Accumulates the runs in index order, keeping only the few numbers the statistics need.
 #[derive(Default)]
 pub struct Aggregator {
+    tally: Tally,
     apogee: Vec<f64>,
     east: Vec<f64>,
     north: Vec<f64>,
@@ -737,6 +756,9 @@ impl Aggregator {
     /// Adds the next run.
     pub fn push(&mut self, r: &RunOutcome) {
         self.done += 1;
+        if let Some(v) = &r.verdict {
+            self.tally.push(v);
+        }
         match &r.result {
             Ok(s) => {
                 *self.terminations.entry(s.termination.name().to_string()).or_default() += 1;
@@ -822,8 +844,10 @@ impl Aggregator {
                 north_m: stats(&self.north),
                 covariance_m2: covariance,
                 ellipses,
+                pad_circle_99_m: pad_circle_m(&self.east, &self.north, 99),
             },
             tolerance: None,
+            limits: None,
         }
     }
 }
@@ -927,6 +951,7 @@ fn fly_batches(
         lo = hi;
     }
     let mut line = agg.finish(&plan.base.env.earth);
+    line.limits = plan.zones.as_ref().map(|z| agg.tally.finish(z, line.landing.count));
     line.tolerance = match plan.base.settings.method {
         hpr_engine::ode::Method::DormandPrince54 { rtol, .. } => Some(rtol),
         _ => None,

@@ -167,7 +167,7 @@ impl FlightWriter for Csv {
         record_fields(out, row, self.mask);
         out.extend_from_slice(EOL);
     }
-    fn summary(&mut self, _out: &mut Vec<u8>, _summary: &Summary) {}
+    fn summary(&mut self, _out: &mut Vec<u8>, _summary: &Summary, _verdict: Option<&super::Verdict>) {}
     fn error(&mut self, out: &mut Vec<u8>, message: &str) {
         error_tail(out, message);
     }

@@ -57,9 +57,42 @@ fn close_with_error(out: &mut Vec<u8>, message: &str) {
     out.extend_from_slice(b"}\n");
 }
 
+/// A Polygon feature of the rings' [lon, lat] outlines (none: nothing written).
+fn polygon_feature(out: &mut Vec<u8>, props: &str, rings: &[crate::limits::Ring]) {
+    if rings.is_empty() {
+        return;
+    }
+    out.extend_from_slice(b",\n{\"type\":\"Feature\",\"properties\":{");
+    out.extend_from_slice(props.as_bytes());
+    out.extend_from_slice(br#"},"geometry":{"type":"Polygon","coordinates":["#);
+    for (k, (_, ll)) in rings.iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        out.push(b'[');
+        for (j, p) in ll.iter().enumerate() {
+            if j > 0 {
+                out.push(b',');
+            }
+            position(out, p[0], p[1], None);
+        }
+        out.push(b']');
+    }
+    out.extend_from_slice(b"]}}");
+}
+
+/// A circle of `radius_m` around the pad as a closed counterclockwise ring of [lon, lat].
+fn circle_ring(earth: &Option<hpr_engine::earth::Earth>, radius_m: f64) -> Vec<[f64; 2]> {
+    let Some(earth) = earth else { return Vec::new() };
+    let area = crate::limits::Area::Circle { center_en_m: [0.0, 0.0], radius_m };
+    area.outline(earth).remove(0).1
+}
+
 /// The GeoJSON writer (flight or sweep).
 pub struct GeoJson {
     site: Site,
+    zones: Option<(std::sync::Arc<crate::limits::Zones>, super::Outlines)>,
+    earth_site: Option<hpr_engine::earth::Earth>,
     opened: bool,
     /// A flight's track: None before the first position; the first position's bytes while it
     /// is the only one (a LineString needs two); then empty, the feature open.
@@ -72,14 +105,18 @@ pub struct GeoJson {
 impl GeoJson {
     /// A flight's writer.
     pub fn flight(ctx: FlightContext) -> Self {
-        Self::new(ctx.site)
+        Self::new(ctx.site, None, None)
     }
     /// A sweep's writer.
     pub fn sweep(ctx: SweepContext) -> Self {
-        Self::new(ctx.site)
+        Self::new(ctx.site, ctx.zones, ctx.earth)
     }
-    fn new(site: Site) -> Self {
-        GeoJson { site, opened: false, pending: None, track_open: false, events: Vec::new() }
+    fn new(
+        site: Site,
+        zones: Option<(std::sync::Arc<crate::limits::Zones>, super::Outlines)>,
+        earth_site: Option<hpr_engine::earth::Earth>,
+    ) -> Self {
+        GeoJson { site, zones, earth_site, opened: false, pending: None, track_open: false, events: Vec::new() }
     }
 
     fn ensure_open(&mut self, out: &mut Vec<u8>) {
@@ -147,7 +184,7 @@ impl FlightWriter for GeoJson {
     fn row(&mut self, out: &mut Vec<u8>, row: &Row) {
         self.track_point(out, row);
     }
-    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary) {
+    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary, verdict: Option<&super::Verdict>) {
         self.end_track(out);
         let h0 = self.site.ellipsoidal_height_m;
         if let (Some(lat), Some(lon), Some(h)) = (s.apogee_latitude_deg, s.apogee_longitude_deg, s.apogee_agl_m) {
@@ -167,6 +204,10 @@ impl FlightWriter for GeoJson {
         out.extend_from_slice(b",\n");
         out.extend_from_slice(br#"{"type":"Feature","properties":{"kind":"summary""#);
         json_members(out, s, FieldMask::ALL, false);
+        if let Some(v) = verdict {
+            out.extend_from_slice(br#","limits":"#);
+            json(out, v);
+        }
         out.extend_from_slice(b"},\"geometry\":null}\n]}\n");
     }
     fn error(&mut self, out: &mut Vec<u8>, message: &str) {
@@ -194,6 +235,10 @@ impl SweepWriter for GeoJson {
             json(out, &s.apogee_agl_m);
             out.extend_from_slice(br#","sampled":"#);
             json(out, &run.sampled);
+            if let Some(v) = &run.verdict {
+                out.extend_from_slice(br#","limits":"#);
+                json(out, v);
+            }
             out.extend_from_slice(b"},");
             point(out, lon, lat, Some(h0));
         }
@@ -230,6 +275,20 @@ impl SweepWriter for GeoJson {
                 position(out, p[0], p[1], None);
             }
             out.extend_from_slice(b"]]}}");
+        }
+        if let Some((_, outlines)) = &self.zones {
+            polygon_feature(out, r#""kind":"waiver""#, &outlines.waiver);
+            for (name, rings) in &outlines.keep_out {
+                let mut props = br#""kind":"keep_out","name":"#.to_vec();
+                json(&mut props, name);
+                polygon_feature(out, std::str::from_utf8(&props).expect("json is utf-8"), rings);
+            }
+        }
+        if let Some(r) = a.landing.pad_circle_99_m {
+            let ring = circle_ring(&self.earth_site, r);
+            let mut props = br#""kind":"pad_circle_99","radius_m":"#.to_vec();
+            json_f64(&mut props, r);
+            polygon_feature(out, std::str::from_utf8(&props).expect("json is utf-8"), &[(Vec::new(), ring)]);
         }
         out.extend_from_slice(b"\n],\"aggregate\":");
         json(out, a);

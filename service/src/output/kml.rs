@@ -121,6 +121,8 @@ pub struct Kml {
     events: Vec<(String, f64, (f64, f64, f64))>,
     landings_open: bool,
     apogees: Vec<(u64, [f64; 3])>,
+    zones: Option<(std::sync::Arc<crate::limits::Zones>, super::Outlines)>,
+    earth: Option<hpr_engine::earth::Earth>,
 }
 
 impl Kml {
@@ -130,7 +132,7 @@ impl Kml {
     }
     /// A sweep's writer.
     pub fn sweep(ctx: SweepContext) -> Self {
-        Self::new(ctx.site, Vec::new())
+        Kml { zones: ctx.zones, earth: ctx.earth, ..Self::new(ctx.site, Vec::new()) }
     }
     fn new(site: Site, parachutes: Vec<String>) -> Self {
         Kml {
@@ -142,6 +144,8 @@ impl Kml {
             events: Vec::new(),
             landings_open: false,
             apogees: Vec::new(),
+            zones: None,
+            earth: None,
         }
     }
 
@@ -222,14 +226,22 @@ impl FlightWriter for Kml {
     fn row(&mut self, out: &mut Vec<u8>, row: &Row) {
         self.track_point(out, row);
     }
-    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary) {
+    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary, verdict: Option<&super::Verdict>) {
         self.end_track(out);
         if let (Some(lat), Some(lon), Some(h)) = (s.apogee_latitude_deg, s.apogee_longitude_deg, s.apogee_agl_m) {
             let d = format!("{h:.1} m above the pad at {:.2} s", s.apogee_time_s.unwrap_or(f64::NAN));
             placemark_point(out, "apogee", &d, Some("apogee"), (lon, lat, self.alt(h)), true);
         }
-        let _ =
-            write!(Bytes(out), "<Placemark><name>landing</name><description>{}</description>", s.termination.name());
+        let verdict = match verdict {
+            Some(v) if v.stayed_inside => "; stayed inside the site's limits",
+            Some(_) => "; NOT inside the site's limits",
+            None => "",
+        };
+        let _ = write!(
+            Bytes(out),
+            "<Placemark><name>landing</name><description>{}{verdict}</description>",
+            s.termination.name()
+        );
         extended_data(out, s);
         if let (Some(lat), Some(lon)) = (s.landing_latitude_deg, s.landing_longitude_deg) {
             out.extend_from_slice(b"<Point><coordinates>");
@@ -290,6 +302,33 @@ impl SweepWriter for Kml {
                     out.push(b'\n');
                 }
                 out.extend_from_slice(b"</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n");
+            }
+            out.extend_from_slice(b"</Folder>\n");
+        }
+        let mut rings: Vec<(String, Vec<[f64; 2]>)> = Vec::new();
+        if let Some((_, o)) = &self.zones {
+            rings.extend(o.waiver.iter().map(|r| ("waiver".to_string(), r.1.clone())));
+            for (name, rs) in &o.keep_out {
+                rings.extend(rs.iter().map(|r| (format!("keep-out: {name}"), r.1.clone())));
+            }
+        }
+        if let (Some(r), Some(earth)) = (a.landing.pad_circle_99_m, &self.earth) {
+            let area = crate::limits::Area::Circle { center_en_m: [0.0, 0.0], radius_m: r };
+            rings.push((format!("99 % of landings within {r:.0} m of the pad"), area.outline(earth).remove(0).1));
+        }
+        if !rings.is_empty() {
+            out.extend_from_slice(b"<Folder><name>limits</name>\n");
+            for (name, ring) in rings {
+                let _ = write!(
+                    Bytes(out),
+                    "<Placemark><name>{}</name><styleUrl>#ellipse2</styleUrl><LineString><tessellate>1</tessellate><coordinates>",
+                    esc(&name)
+                );
+                for p in &ring {
+                    tuple(out, p[0], p[1], 0.0);
+                    out.push(b' ');
+                }
+                out.extend_from_slice(b"</coordinates></LineString></Placemark>\n");
             }
             out.extend_from_slice(b"</Folder>\n");
         }

@@ -24,9 +24,16 @@ pub mod units;
 pub use model::{EventDetail, EventHead, EventName, Phase, Row, Summary, Termination};
 pub use ndjson::error_line as ndjson_error_line;
 pub use record::{FieldMask, Record};
-pub use sweep::{AggregateLine, Ellipse, Failed, Landing, ProgressLine, RunFailure, RunOutcome, Stats};
+pub use sweep::{
+    AggregateLine, Ellipse, Failed, Fraction, KeepOutFraction, KeepOutVerdict, Landing, LimitsAggregate, ProgressLine,
+    RunFailure, RunOutcome, Stats, Verdict,
+};
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
+
+use crate::limits::Zones;
 
 /// How a flight or a sweep is written.
 #[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq, utoipa::ToSchema, clap::ValueEnum)]
@@ -76,14 +83,20 @@ impl Format {
         }
     }
 
-    /// The writer of a flight in this format.
+    /// The writer of a flight in this format; with limits in the context, its summary comes
+    /// with the flight's verdict.
     pub fn flight_writer(self, ctx: FlightContext) -> Box<dyn FlightWriter> {
-        match self {
+        let zones = ctx.zones.clone();
+        let inner: Box<dyn FlightWriter> = match self {
             Format::Ndjson => Box::new(ndjson::Ndjson::flight(ctx)),
             Format::Csv => Box::new(csv::Csv::flight(ctx)),
             Format::Geojson => Box::new(geojson::GeoJson::flight(ctx)),
             Format::Kml => Box::new(kml::Kml::flight(ctx)),
             Format::Svg => Box::new(svg::FlightSvg::new(ctx)),
+        };
+        match zones {
+            Some(zones) => Box::new(Judged { inner, zones }),
+            None => inner,
         }
     }
 
@@ -141,6 +154,29 @@ impl Site {
     }
 }
 
+/// Hands the flight's verdict against the site's limits to the format's writer with the
+/// summary.
+struct Judged {
+    inner: Box<dyn FlightWriter>,
+    zones: Arc<Zones>,
+}
+
+impl FlightWriter for Judged {
+    fn event(&mut self, out: &mut Vec<u8>, head: &EventHead, row: &Row) {
+        self.inner.event(out, head, row)
+    }
+    fn row(&mut self, out: &mut Vec<u8>, row: &Row) {
+        self.inner.row(out, row)
+    }
+    fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary, _verdict: Option<&Verdict>) {
+        let v = self.zones.verdict(summary);
+        self.inner.summary(out, summary, Some(&v))
+    }
+    fn error(&mut self, out: &mut Vec<u8>, message: &str) {
+        self.inner.error(out, message)
+    }
+}
+
 /// What a flight's writer knows before the flight starts.
 #[derive(Clone, Debug)]
 pub struct FlightContext {
@@ -152,6 +188,8 @@ pub struct FlightContext {
     pub site: Site,
     /// The parachutes' names, in the flight's order.
     pub parachutes: Vec<String>,
+    /// The site's limits, if the request gives them.
+    pub zones: Option<Arc<Zones>>,
 }
 
 impl FlightContext {
@@ -162,6 +200,7 @@ impl FlightContext {
             units: Units::Si,
             site: Site::of(&sim.env.earth),
             parachutes: sim.parachutes.iter().map(|p| p.name.clone()).collect(),
+            zones: None,
         }
     }
 }
@@ -177,6 +216,31 @@ pub struct SweepContext {
     pub keys: Vec<String>,
     /// How many parachutes each run's flight has.
     pub parachutes: usize,
+    /// The site's limits and their outlines ([east, north] m and [lon, lat] degrees per ring),
+    /// if the request gives them.
+    pub zones: Option<(Arc<Zones>, Outlines)>,
+    /// The flight's Earth, to draw circles around the pad on the maps.
+    pub earth: Option<hpr_engine::earth::Earth>,
+}
+
+/// The outlines of a site's limits, for the maps and the picture: each ring as [east, north]
+/// metres and [lon, lat] degrees.
+#[derive(Clone, Debug, Default)]
+pub struct Outlines {
+    /// The waiver's rings.
+    pub waiver: Vec<crate::limits::Ring>,
+    /// Each keep-out area's name and rings.
+    pub keep_out: Vec<(String, Vec<crate::limits::Ring>)>,
+}
+
+impl Outlines {
+    /// The outlines of `zones` on `earth`.
+    pub fn of(zones: &Zones, earth: &hpr_engine::earth::Earth) -> Self {
+        Outlines {
+            waiver: zones.waiver.as_ref().map(|w| w.outline(earth)).unwrap_or_default(),
+            keep_out: zones.keep_out.iter().map(|(n, a)| (n.clone(), a.outline(earth))).collect(),
+        }
+    }
 }
 
 /// The landing points of a sweep's runs that landed, in index order, m from the pad: what the
@@ -195,8 +259,8 @@ pub trait FlightWriter: Send {
     fn event(&mut self, out: &mut Vec<u8>, head: &EventHead, row: &Row);
     /// A row at the requested interval.
     fn row(&mut self, out: &mut Vec<u8>, row: &Row);
-    /// The end of a flight that ran.
-    fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary);
+    /// The end of a flight that ran, with its verdict against the site's limits if any.
+    fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary, verdict: Option<&Verdict>);
     /// The end of a stream that failed after it started.
     fn error(&mut self, out: &mut Vec<u8>, message: &str);
     /// A design warning (`hpr_engine::stability`): before the first event, or after the event
@@ -274,7 +338,7 @@ mod tests {
         let sim = crate::examples::flight("hpr54-j").unwrap().build().unwrap();
         let summary = crate::stream::summary(&sim).unwrap();
         let mut out = Vec::new();
-        w.summary(&mut out, &summary);
+        w.summary(&mut out, &summary, None);
         let derived = serde_json::to_string(&Tagged { r#type: "summary", inner: &summary }).unwrap() + "\n";
         assert_eq!(String::from_utf8(out).unwrap(), derived);
     }

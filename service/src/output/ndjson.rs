@@ -56,9 +56,13 @@ impl FlightWriter for Ndjson {
         out.extend_from_slice(b"}\n");
     }
 
-    fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary) {
+    fn summary(&mut self, out: &mut Vec<u8>, summary: &Summary, verdict: Option<&super::Verdict>) {
         out.extend_from_slice(br#"{"type":"summary""#);
         json_members(out, summary, FieldMask::ALL, false);
+        if let Some(v) = verdict {
+            out.extend_from_slice(br#","limits":"#);
+            json(out, v);
+        }
         out.extend_from_slice(b"}\n");
     }
 
@@ -94,6 +98,10 @@ impl SweepWriter for Ndjson {
                 out.extend_from_slice(br#","error":"#);
                 json(out, e);
             }
+        }
+        if let Some(v) = &run.verdict {
+            out.extend_from_slice(br#","limits":"#);
+            json(out, v);
         }
         out.extend_from_slice(b"}\n");
     }

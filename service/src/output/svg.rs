@@ -127,10 +127,15 @@ impl FlightWriter for FlightSvg {
     fn row(&mut self, _out: &mut Vec<u8>, row: &Row) {
         self.push(row);
     }
-    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary) {
+    fn summary(&mut self, out: &mut Vec<u8>, s: &Summary, verdict: Option<&super::Verdict>) {
         let u = self.ctx.units;
+        let judged = match verdict {
+            Some(v) if v.stayed_inside => "; stayed inside the limits",
+            Some(_) => "; NOT inside the limits",
+            None => "",
+        };
         let headline = format!(
-            "apogee {} above the pad at {:.1} s; max speed {:.0} {}; landed {} from the pad ({})",
+            "apogee {} above the pad at {:.1} s; max speed {:.0} {}; landed {} from the pad ({}){judged}",
             length(s.apogee_agl_m, u),
             s.apogee_time_s.unwrap_or(f64::NAN),
             s.max_speed_m_s * factor(u),
@@ -185,6 +190,29 @@ impl SweepSvg {
                 grow(p[0], p[1]);
             }
         }
+        // The limits' outlines, and the 99 % circle, as rings of [east, north].
+        let mut limits: Vec<(&str, Vec<[f64; 2]>)> = Vec::new();
+        if let Some((_, o)) = &self.ctx.zones {
+            limits.extend(o.waiver.iter().map(|r| ("waiver", r.0.clone())));
+            for (_, rs) in &o.keep_out {
+                limits.extend(rs.iter().map(|r| ("keep_out", r.0.clone())));
+            }
+        }
+        let circle99 = a.and_then(|a| a.landing.pad_circle_99_m);
+        if let Some(r) = circle99 {
+            let ring = (0..=72)
+                .map(|k| {
+                    let t = 2.0 * core::f64::consts::PI * k as f64 / 72.0;
+                    [r * t.cos(), r * t.sin()]
+                })
+                .collect();
+            limits.push(("circle99", ring));
+        }
+        for (_, ring) in &limits {
+            for p in ring {
+                grow(p[0], p[1]);
+            }
+        }
         // One scale on both axes, so that the ground is not stretched: a square around it all.
         let half = 0.55 * (e_hi - e_lo).max(n_hi - n_lo).max(10.0);
         let (ce, cn) = (0.5 * (e_lo + e_hi), 0.5 * (n_lo + n_hi));
@@ -222,6 +250,18 @@ impl SweepSvg {
             }
             let _ = write!(svg, r#"" stroke="{colour}" stroke-width="1.8"/>"#);
         }
+        for (kind, ring) in &limits {
+            let style = match *kind {
+                "waiver" => r##"stroke="#2a8a3a" stroke-width="2.4" fill="none""##,
+                "keep_out" => r##"stroke="#b00" stroke-width="1.8" fill="#b00" fill-opacity="0.12""##,
+                _ => r##"stroke="#555" stroke-width="1.2" stroke-dasharray="6 4" fill="none""##,
+            };
+            let _ = write!(svg, r#"<polygon class="{kind}" {style} points=""#);
+            for p in ring {
+                let _ = write!(svg, "{:.1},{:.1} ", panel.px(p[0] * k), panel.py(p[1] * k));
+            }
+            svg.push_str(r#""/>"#);
+        }
         let (px, py) = (panel.px(0.0), panel.py(0.0));
         let _ = write!(
             svg,
@@ -255,6 +295,41 @@ impl SweepSvg {
                 el.semi_major_m * k,
                 el.semi_minor_m * k
             );
+        }
+        if let Some(r) = circle99 {
+            ly += 22.0;
+            let _ = write!(
+                svg,
+                r##"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="#555" stroke-dasharray="6 4"/><text x="{:.1}" y="{:.1}">99 % within {:.0} {u}</text>"##,
+                lx + 12.0,
+                lx + 18.0,
+                ly + 4.0,
+                r * k
+            );
+        }
+        if let Some(l) = a.and_then(|a| a.limits.as_ref()) {
+            let pct = |f: &super::Fraction| {
+                let [lo, hi] = f.wilson_95.unwrap_or([f64::NAN; 2]);
+                format!("{:.1} % ({:.1}–{:.1})", 100.0 * f.fraction.unwrap_or(f64::NAN), 100.0 * lo, 100.0 * hi)
+            };
+            if let Some(f) = &l.outside_waiver {
+                ly += 22.0;
+                let _ =
+                    write!(svg, r##"<text x="{lx:.1}" y="{ly:.1}" fill="#2a8a3a">outside waiver: {}</text>"##, pct(f));
+            }
+            if let Some(f) = &l.above_ceiling {
+                ly += 18.0;
+                let _ = write!(svg, r#"<text x="{lx:.1}" y="{ly:.1}">above ceiling: {}</text>"#, pct(f));
+            }
+            for kf in &l.keep_out {
+                ly += 18.0;
+                let _ = write!(
+                    svg,
+                    r##"<text x="{lx:.1}" y="{ly:.1}" fill="#b00">in {}: {}</text>"##,
+                    esc(&kf.name),
+                    pct(&kf.inside)
+                );
+            }
         }
         ly += 34.0;
         let _ = write!(svg, r#"<text x="{lx:.1}" y="{ly:.1}">north up; SI on the wire,</text>"#);

@@ -25,6 +25,67 @@ pub struct RunOutcome {
     pub sampled: BTreeMap<String, f64>,
     /// The summary or the failure.
     pub result: Result<Summary, RunFailure>,
+    /// The run against the site's limits, when the sweep gives them and the run flew.
+    pub verdict: Option<Verdict>,
+}
+
+/// A flight against the site's limits (`limits` of the request). Unknown (null) where the
+/// flight did not land (waiver, keep-outs) or reach an apogee (ceiling).
+#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct Verdict {
+    /// It landed, inside the waiver (if one is given), below the ceiling (if one is given) and
+    /// in no keep-out area.
+    pub stayed_inside: bool,
+    /// Landed inside the waiver.
+    pub inside_waiver: Option<bool>,
+    /// The apogee went above the ceiling.
+    pub above_ceiling: Option<bool>,
+    /// Each keep-out area, in the request's order.
+    pub keep_out: Vec<KeepOutVerdict>,
+}
+
+/// A flight against one keep-out area.
+#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct KeepOutVerdict {
+    /// The area's name.
+    pub name: String,
+    /// Landed inside it.
+    pub inside: Option<bool>,
+}
+
+/// A fraction of runs, with its 95 % Wilson interval.
+#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct Fraction {
+    /// Runs counted.
+    pub count: u64,
+    /// Out of these (the runs that landed, or that reached an apogee for the ceiling).
+    pub of: u64,
+    /// count / of.
+    pub fraction: Option<f64>,
+    /// The 95 % Wilson score interval of the fraction, [low, high].
+    pub wilson_95: Option<[f64; 2]>,
+}
+
+/// The runs inside one keep-out area.
+#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct KeepOutFraction {
+    /// The area's name.
+    pub name: String,
+    /// Runs that landed inside it, of those that landed.
+    pub inside: Fraction,
+}
+
+/// A sweep against the site's limits.
+#[derive(Clone, Debug, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct LimitsAggregate {
+    /// Runs that landed outside the waiver.
+    pub outside_waiver: Option<Fraction>,
+    /// Runs whose apogee went above the ceiling.
+    pub above_ceiling: Option<Fraction>,
+    /// The ceiling as a height above the pad, m.
+    pub ceiling_agl_m: Option<f64>,
+    /// Runs that landed inside each keep-out area.
+    pub keep_out: Vec<KeepOutFraction>,
 }
 
 /// A progress line.
@@ -92,6 +153,8 @@ pub struct Landing {
     pub covariance_m2: Option<[[f64; 2]; 2]>,
     /// The 1σ, 2σ and 3σ ellipses (none with fewer than two landings).
     pub ellipses: Vec<Ellipse>,
+    /// The radius of the smallest circle around the pad that holds 99 % of the landings, m.
+    pub pad_circle_99_m: Option<f64>,
 }
 
 /// Failed runs.
@@ -126,4 +189,7 @@ pub struct AggregateLine {
     /// flight's settings give one); absent for RK4.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// The runs against the site's limits, when the request gives them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsAggregate>,
 }

@@ -740,7 +740,7 @@ struct Nothing;
 impl crate::output::FlightWriter for Nothing {
     fn event(&mut self, _: &mut Vec<u8>, _: &crate::output::EventHead, _: &crate::output::Row) {}
     fn row(&mut self, _: &mut Vec<u8>, _: &crate::output::Row) {}
-    fn summary(&mut self, _: &mut Vec<u8>, _: &crate::output::Summary) {}
+    fn summary(&mut self, _: &mut Vec<u8>, _: &crate::output::Summary, _: Option<&crate::output::Verdict>) {}
     fn error(&mut self, _: &mut Vec<u8>, _: &str) {}
 }
 

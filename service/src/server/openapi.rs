@@ -56,6 +56,8 @@ pub struct RunSchema {
     pub summary: Option<Summary>,
     /// Why it failed, when it did.
     pub error: Option<RunFailure>,
+    /// The run against the site's limits, when the request gives them.
+    pub limits: Option<crate::output::Verdict>,
 }
 
 /// One line of a sweep's stream, told by its `type`.
@@ -63,11 +65,11 @@ pub struct RunSchema {
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum SweepStreamLine {
     /// A run.
-    Run(RunSchema),
+    Run(Box<RunSchema>),
     /// Progress.
     Progress(ProgressLine),
     /// The last line of a sweep that ran.
-    Aggregate(AggregateLine),
+    Aggregate(Box<AggregateLine>),
     /// The last line of a stream that failed.
     Error(ErrorLineSchema),
 }
