@@ -11,4 +11,5 @@ pub mod request;
 pub mod server;
 pub mod stream;
 pub mod sweep;
+pub mod web;
 pub mod wire;

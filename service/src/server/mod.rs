@@ -100,6 +100,9 @@ pub struct Settings {
     /// JSON log lines instead of text.
     #[arg(long, env = "HPR_LOG_JSON")]
     pub log_json: bool,
+    /// Serve the browser client (clients/web/, embedded) at `/`.
+    #[arg(long, env = "HPR_WEB_CLIENT")]
+    pub web_client: bool,
     /// Most client connections open at once; one more gets 503 and is closed.
     #[arg(long, env = "HPR_MAX_CONNECTIONS", default_value_t = 1024)]
     pub max_connections: usize,
@@ -151,6 +154,7 @@ impl Default for Settings {
             drain_s: 10.0,
             cors_origins: Vec::new(),
             log_json: false,
+            web_client: false,
             max_connections: 1024,
             header_timeout_s: 10.0,
             body_timeout_s: 30.0,
@@ -434,7 +438,11 @@ pub fn app(state: AppState) -> Router {
     }
     let api = api.method_not_allowed_fallback(|| async { method_not_allowed() }).with_state(state.clone());
     let docs: Router = utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi::spec()).into();
-    let router = api.merge(docs).fallback(|| async { ApiError::not_found("no such route; see /docs") });
+    let mut router = api.merge(docs);
+    if state.0.settings.web_client {
+        router = router.merge(crate::web::router());
+    }
+    let router = router.fallback(|| async { ApiError::not_found("no such route; see /docs") });
     layered(router, &state.0.settings)
 }
 
