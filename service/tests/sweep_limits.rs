@@ -58,7 +58,7 @@ fn check_fraction(f: &Value, k: u64, n: u64, what: &str) {
 
 /// The club example's verdicts against a brute-force count. The waiver is a 1,000 m circle at
 /// the pad: a landing is outside when its distance from the pad is over 1,000 m. The ceiling
-/// is 4,900 m above sea level, 3,500 m above the pad at 1,400 m. The road is the box
+/// is 4,300 m above sea level, 2,900 m above the pad at 1,400 m. The road is the box
 /// [−106.9654°, −106.9648°] × [32.97°, 33.01°].
 #[test]
 fn val_limit_fractions_against_brute_force_counts() {
@@ -78,7 +78,7 @@ fn val_limit_fractions_against_brute_force_counts() {
         }
         if let Some(a) = s["apogee_agl_m"].as_f64() {
             apogees += 1;
-            above += u64::from(a > 3500.0);
+            above += u64::from(a > 2900.0);
         }
     }
     let l = &agg["limits"];
@@ -86,16 +86,19 @@ fn val_limit_fractions_against_brute_force_counts() {
     check_fraction(&l["above_ceiling"], above, apogees, "ceiling");
     check_fraction(&l["keep_out"][0]["inside"], road, landed, "road");
     assert_eq!(l["keep_out"][0]["name"], "county road");
-    assert_eq!(l["ceiling_agl_m"], json!(3500.0));
+    assert_eq!(l["ceiling_agl_m"], json!(2900.0));
     assert!(outside > 5 && above > 0, "a test that counts something: {outside} outside, {above} above");
     eprintln!("of {landed}: {outside} outside the waiver, {above} above the ceiling, {road} on the road");
 
     // The 99 % circle: at least 99 % of the distances are within it, and no landing's distance
     // below it would do (the ⌈0.99 n⌉-th smallest).
     dist.sort_by(f64::total_cmp);
-    let r99 = agg["landing"]["pad_circle_99_m"].as_f64().unwrap();
     let k = (99 * dist.len()).div_ceil(100);
-    assert_eq!(r99, dist[k - 1]);
+    // serde_json parses floats to within an ulp unless its float_roundtrip feature is on, so the
+    // distances recomputed here from the parsed run lines may differ from the server's by that.
+    let r99_server = agg["landing"]["pad_circle_99_m"].as_f64().unwrap();
+    let r99 = dist[k - 1];
+    assert!((r99_server - r99).abs() <= 4.0 * f64::EPSILON * r99, "{r99_server} vs {r99}");
     assert!(dist.iter().filter(|d| **d <= r99).count() * 100 >= 99 * dist.len());
     assert!(dist.iter().filter(|d| **d < r99).count() * 100 < 99 * dist.len());
 }
