@@ -456,13 +456,7 @@ impl Aerodynamics {
         if !(self.reference_length_m > 0.0 && self.reference_length_m.is_finite()) {
             return bad("reference_length_m", "must be positive");
         }
-        if self
-            .lift
-            .columns
-            .mach()
-            .iter()
-            .any(|&m| (0..self.lift.columns.cols()).any(|c| !self.lift.columns.at(m, c).is_finite()))
-        {
+        if !self.lift.columns.all_finite() {
             return bad("surfaces", "coefficients and stations must be finite");
         }
         if !(self.max_mach > 0.0) {

@@ -198,6 +198,12 @@ impl MachColumns {
         Self { grid: MachGrid::indexed(mach), cols, value, slope }
     }
 
+    /// Whether every sample and interval slope is finite (so that every lookup is): one pass
+    /// over the data, not a lookup per sample.
+    pub fn all_finite(&self) -> bool {
+        self.value.iter().chain(&self.slope).all(|v| v.is_finite())
+    }
+
     /// No columns: every lookup is cheap and nothing is read.
     pub fn empty() -> Self {
         Self::sample(vec![0.0], 0, |_| Vec::new())
@@ -281,6 +287,25 @@ impl MachAlphaTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The one-pass check finds a non-finite sample in any column and row (the last row's too,
+    /// which has no interval after it), and passes finite ones.
+    #[test]
+    fn regress_all_finite_finds_any_bad_sample() {
+        let mach: Vec<f64> = (0..50).map(|i| f64::from(i) / 10.0).collect();
+        assert!(MachColumns::sample(mach.clone(), 3, |m| vec![m, 2.0 * m, 1.0]).all_finite());
+        for (bad_m, col) in [(0.0, 0), (2.5, 1), (4.9, 2)] {
+            let t = MachColumns::sample(mach.clone(), 3, |m| {
+                let mut row = vec![m, 2.0 * m, 1.0];
+                if (m - bad_m).abs() < 1e-12 {
+                    row[col] = f64::NAN;
+                }
+                row
+            });
+            assert!(!t.all_finite(), "a NaN at Mach {bad_m}, column {col}");
+        }
+        assert!(!MachColumns::sample(mach, 1, |m| vec![if m > 4.85 { f64::INFINITY } else { m }]).all_finite());
+    }
 
     /// The value by bisection over the whole table, as `at` computed it before its index and
     /// its slopes (with the slope's rounding as `at` has it).
