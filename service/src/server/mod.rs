@@ -437,7 +437,8 @@ pub fn app(state: AppState) -> Router {
         api = api.route("/metrics", get(get_metrics));
     }
     let api = api.method_not_allowed_fallback(|| async { method_not_allowed() }).with_state(state.clone());
-    let docs: Router = utoipa_swagger_ui::SwaggerUi::new("/docs").url("/openapi.json", openapi::spec()).into();
+    let docs: Router =
+        utoipa_swagger_ui::SwaggerUi::new("/docs").external_url_unchecked("/openapi.json", openapi::spec()).into();
     let mut router = api.merge(docs);
     if state.0.settings.web_client {
         router = router.merge(crate::web::router());
@@ -640,7 +641,13 @@ async fn aero_table(state: &AppState, headers: &HeaderMap, body: Body) -> Result
     post, path = "/flights", tag = "flights",
     request_body = FlightRequest,
     responses(
-        (status = 200, description = "NDJSON: `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line). The same bytes as `hpr fly --rows-every R` for the same flight.", content_type = "application/x-ndjson", body = openapi::FlightStreamLine),
+        (status = 200, description = "The flight in `output.format`. `ndjson` (the default): `event` and `row` lines as the flight reaches them, then one `summary` line (or an `error` line), the same bytes as `hpr fly --rows-every R`. `csv`: a header, then a line per row and event (`event` empty for a row). `geojson`: a FeatureCollection (pad, track, events, apogee, landing, summary). `kml`: the same for Google Earth. `svg`: height, speed and acceleration against time. Each streams what it can; see docs/service.md.", content(
+            (openapi::FlightStreamLine = "application/x-ndjson"),
+            (String = "text/csv"),
+            (openapi::FeatureCollection = "application/geo+json"),
+            (String = "application/vnd.google-earth.kml+xml"),
+            (String = "image/svg+xml"),
+        )),
         (status = 400, description = "Malformed JSON", body = error::ErrorBody),
         (status = 408, description = "The body did not arrive in time", body = error::ErrorBody),
         (status = 413, description = "Body too large", body = error::ErrorBody),
@@ -785,7 +792,13 @@ fn sweep_cost(plan: &SweepPlan, stop: &Stop, budget: u64) -> Result<u64, ApiErro
     post, path = "/sweeps", tag = "sweeps",
     request_body = SweepRequest,
     responses(
-        (status = 200, description = "NDJSON: one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). The same bytes for any number of worker threads.", content_type = "application/x-ndjson", body = openapi::SweepStreamLine),
+        (status = 200, description = "The sweep in `output.format`, the same bytes for any number of worker threads. `ndjson` (the default): one `run` line per run in index order, a `progress` line every `output.progress_every` runs, then one `aggregate` line (or an `error` line). `csv`: a header, then one line per run. `geojson`: a FeatureCollection (pad, each run's landing and apogee, the ellipses) with the aggregate. `kml`: the same for Google Earth. `svg`: the landing scatter with its ellipses.", content(
+            (openapi::SweepStreamLine = "application/x-ndjson"),
+            (String = "text/csv"),
+            (openapi::FeatureCollection = "application/geo+json"),
+            (String = "application/vnd.google-earth.kml+xml"),
+            (String = "image/svg+xml"),
+        )),
         (status = 400, description = "Malformed JSON", body = error::ErrorBody),
         (status = 408, description = "The body did not arrive in time", body = error::ErrorBody),
         (status = 413, description = "Body too large", body = error::ErrorBody),

@@ -123,16 +123,48 @@ pub struct FeatureCollection {
 )]
 pub struct ApiDoc;
 
-/// The OpenAPI document.
-pub fn spec() -> utoipa::openapi::OpenApi {
+/// The OpenAPI document, as JSON: utoipa's, with what [`contract`] adds.
+pub fn spec() -> serde_json::Value {
     let mut doc = ApiDoc::openapi();
     // The version is the crate's, so the committed file changes only when the API does.
     doc.info.version = env!("CARGO_PKG_VERSION").to_string();
     crate::wire::tag_component_schemas(&mut doc);
-    doc
+    contract(doc)
+}
+
+/// What the server enforces that the types alone do not say, written into the document so
+/// that a client (or a fuzzer) sees it: `flight` xor `example`, the bounds of `runs`,
+/// `progress_every` and `rows_every_s`, and a request example for each POST, which is what
+/// `/docs` "Try it out" starts from.
+fn contract(doc: utoipa::openapi::OpenApi) -> serde_json::Value {
+    let mut v = serde_json::to_value(&doc).expect("the document serializes");
+    let schemas = &mut v["components"]["schemas"];
+    for name in ["FlightRequest", "SweepRequest"] {
+        schemas[name]["oneOf"] = serde_json::json!([
+            {"required": ["flight"], "not": {"required": ["example"]}},
+            {"required": ["example"], "not": {"required": ["flight"]}},
+        ]);
+    }
+    let runs = &mut schemas["SweepRequest"]["properties"]["runs"];
+    runs["minimum"] = 1.into();
+    runs["maximum"] = super::Settings::default().max_runs.into();
+    runs["description"] = "How many runs: 1 to the server's HPR_MAX_RUNS (100,000 by default).".into();
+    schemas["SweepOutput"]["properties"]["progress_every"]["minimum"] = 1.into();
+    let rows = &mut schemas["FlightOutput"]["properties"]["rows_every_s"];
+    rows["minimum"] = 0.into();
+    rows["description"] = "Seconds between rows: 0 for none, else at least 1e-6. Default 0.1, as `hpr fly`.".into();
+    let flight = serde_json::json!({"example": "hpr54-j", "overrides": {"/launch/inclination_deg": 85},
+                                    "output": {"rows_every_s": 0.5}});
+    let sweep = serde_json::json!({"example": "hpr54-j", "runs": 20, "seed": 42,
+        "dispersion": {"wind.east_m_s": {"normal": {"std": 2}}, "launch.inclination_deg": {"normal": {"std": 1}}},
+        "output": {"progress_every": 10}});
+    for (path, example) in [("/flights", flight), ("/sweeps", sweep)] {
+        v["paths"][path]["post"]["requestBody"]["content"]["application/json"]["example"] = example;
+    }
+    v
 }
 
 /// The document as YAML, as committed in `api/openapi.yaml`.
 pub fn yaml() -> String {
-    spec().to_yaml().expect("the document serializes")
+    yaml_serde::to_string(&spec()).expect("the document serializes")
 }
