@@ -13,7 +13,7 @@ if [ ! -x "$venv/bin/st" ]; then
 fi
 "$venv/bin/st" --version
 bin=target/release/hpr
-[ -x "$bin" ] || cargo build --release -p hpr-service
+cargo build --release -p hpr-service  # a no-op after the tests step; never a stale binary
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 log=$(mktemp)
 HPR_MAX_RUNS=200 HPR_FLIGHT_DEADLINE_S=5 HPR_SWEEP_DEADLINE_S=10 RUST_LOG=warn \

@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=target/release/hpr
-[ -x "$bin" ] || cargo build --release -p hpr-service
+cargo build --release -p hpr-service  # a no-op after the tests step; never a stale binary
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 log=$(mktemp)
 HPR_FLIGHT_DEADLINE_S=10 HPR_SWEEP_DEADLINE_S=20 RUST_LOG=warn "$bin" serve --addr "127.0.0.1:$port" --worker-threads 2 2>"$log" &
