@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod atmosphere;
 pub mod brakes;
+mod burn;
 pub mod earth;
 #[doc(hidden)]
 pub mod fixtures;
@@ -17,6 +18,7 @@ pub mod motor;
 pub mod ode;
 pub mod recorder;
 pub mod rocket;
+pub mod rodas;
 pub mod sim;
 pub mod stability;
 pub mod summary;

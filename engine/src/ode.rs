@@ -111,6 +111,39 @@ impl<const N: usize> Step<N> {
         Self { t0: 0.0, t1: 0.0, y0: z, y1: z, f1: z, h: 0.0, dy: z, c3: z, c4: z, c5: z }
     }
 
+    /// A step from `t0` to `t1` over which the state stays `y` and its derivative is zero: the
+    /// pad, where nothing moves until liftoff, needs no integration.
+    pub fn constant(t0: f64, t1: f64, y: &[f64; N]) -> Self {
+        let mut s = Self::empty();
+        s.t0 = t0;
+        s.t1 = t1;
+        s.h = t1 - t0;
+        s.y0 = *y;
+        s.y1 = *y;
+        s
+    }
+
+    /// The cubic Hermite step through (t0, y0, f0) and (t1, y1, f1) (HNW 1993, II.6, eq. 6.7):
+    /// the dense output of a method that gives no continuous extension of its own.
+    pub fn hermite(t0: f64, t1: f64, y0: &[f64; N], y1: &[f64; N], f0: &[f64; N], f1: &[f64; N]) -> Self {
+        let mut s = Self::empty();
+        let h = t1 - t0;
+        for i in 0..N {
+            let dy = y1[i] - y0[i];
+            let c3 = h * f0[i] - dy;
+            s.dy[i] = dy;
+            s.c3[i] = c3;
+            s.c4[i] = dy - h * f1[i] - c3;
+        }
+        s.t0 = t0;
+        s.t1 = t1;
+        s.h = h;
+        s.y0 = *y0;
+        s.y1 = *y1;
+        s.f1 = *f1;
+        s
+    }
+
     /// The dense output at `t` in [t0, t1]: DP54's fourth-order continuous extension, or RK4's
     /// cubic Hermite interpolant from y0, y1 and the derivatives at both ends. At t0 and t1 it
     /// returns y0 and y1 bit for bit; outside [t0, t1] it extrapolates the polynomial.
@@ -255,6 +288,18 @@ impl<const N: usize> Stepper<N> {
     /// chooses its size afresh; the settings are kept. The evaluation count is kept too.
     pub fn restart(&mut self) {
         self.h_next = None;
+        self.err_old = ERR_OLD_MIN;
+    }
+
+    /// The next adaptive step the controller proposes (`None` after `new` and `restart`), s.
+    pub fn next_step_s(&self) -> Option<f64> {
+        self.h_next
+    }
+
+    /// Proposes the next adaptive step, s, with a fresh error history: a caller handing the
+    /// integration over from another method gives it that method's step.
+    pub fn propose_step_s(&mut self, h_s: f64) {
+        self.h_next = (h_s > 0.0 && h_s.is_finite()).then_some(h_s);
         self.err_old = ERR_OLD_MIN;
     }
 

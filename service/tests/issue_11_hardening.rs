@@ -337,14 +337,17 @@ async fn regress_issue_11_5_single_flight_cancelled_inside_the_integrator() {
 }
 
 /// A 200-byte sweep of 100,000 runs under a canopy that floats (C_D·S = 500 m², about an hour
-/// of descent each) would have taken hours of both cores; its cost estimate (runs × the
-/// unperturbed flight's derivative evaluations) is over the budget and it is refused before the
-/// 200. Before, it was accepted.
+/// of descent each) at a fixed RK4 step of 1 ms (a million steps, the step limit: 4 million
+/// evaluations a run) would take days of both cores; its cost estimate (runs × the unperturbed flight's derivative evaluations) is
+/// over the budget and it is refused before the 200. Before, it was accepted. (At the adaptive
+/// default that descent is no longer expensive: the stiff descent flies it in 4,291 evaluations,
+/// decision 0026.)
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn regress_issue_11_5_sweep_cost_estimate_refuses_before_the_200() {
     let (addr, _) = start(small()).await;
     let body = json!({"example": "hpr98-l", "runs": 100_000, "seed": 1,
-                      "overrides": {"/parachutes/0/cd_s_m2": 500.0, "/parachutes/1/cd_s_m2": 500.0},
+                      "overrides": {"/parachutes/0/cd_s_m2": 500.0, "/parachutes/1/cd_s_m2": 500.0,
+                                    "/settings/integrator": "rk4", "/settings/rk4_step_s": 0.001},
                       "dispersion": {"wind.east_m_s": {"normal": {"std": 1.0}}}});
     let t0 = Instant::now();
     let (code, _, body) = post_json(addr, "/sweeps", &body).await;

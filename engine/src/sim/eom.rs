@@ -31,6 +31,9 @@ pub(super) struct Ctx<'a> {
     /// with the inverse of the inertia about the centre of mass.
     pub(super) fixed_mass: Option<crate::vehicle::MassProps>,
     pub(super) fixed_ic_inv: Option<nalgebra::Matrix3<f64>>,
+    /// Over an interval where motors burn: the mass properties in closed form with their exact
+    /// rates (`burn`), or `None` to take them by central differences.
+    pub(super) burn: Option<crate::burn::BurnInterval>,
     /// The dry parts' moments, which every mass property sums the propellant onto.
     pub(super) dry: crate::vehicle::DryMoments,
     /// Under a canopy with no motor burning: the centre of mass's offset from the nose tip in
@@ -163,16 +166,17 @@ impl Ctx<'_> {
             thrust += tk;
             let n = mm.nozzle();
             m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
-            if ms.mdot != 0.0 {
-                let (mdot_k, mddot_k) = match rates.get(k) {
-                    Some(r) => *r,
-                    None => veh.motor_rates(k, t, self.interval, true),
-                };
-                let nr = n - r;
-                sum_mdot_nr += nr * mdot_k;
-                sum_mddot_nr += nr * mddot_k;
-                sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
-            }
+            // Kept whenever the motor burns, even where ṁ is zero (the thrust's end at burnout):
+            // m̈ is not, and dropping its term there put a jump into the last stage of the step
+            // that ends at burnout (decision 0024).
+            let (mdot_k, mddot_k) = match rates.get(k) {
+                Some(r) => *r,
+                None => veh.motor_rates(k, t, self.interval, true),
+            };
+            let nr = n - r;
+            sum_mdot_nr += nr * mdot_k;
+            sum_mddot_nr += nr * mddot_k;
+            sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
         }
         let thrust_b = Vec3::<Body>::new(0.0, 0.0, thrust);
         Propulsion {
@@ -292,7 +296,10 @@ impl Ctx<'_> {
                 r_ddot: Vec3::zeros(),
                 i_o_dot: Mat3::zeros(),
             },
-            None => veh.mass_state_on(&self.dry, t, self.interval, &self.burning, self.any_burning, &mut rates),
+            None => match &self.burn {
+                Some(b) => b.mass_state(t, &mut rates),
+                None => veh.mass_state_on(&self.dry, t, self.interval, &self.burning, self.any_burning, &mut rates),
+            },
         };
         let m = ms.p.m_kg;
         let r = ms.p.r;
@@ -524,6 +531,7 @@ mod tests {
             r_o0: Vec3::zeros(),
             fixed_mass: None,
             fixed_ic_inv: None,
+            burn: None,
             dry: sim.vehicle.dry_moments(),
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),

@@ -6,6 +6,7 @@
 //! the attitude quaternion q = (w, x, y, z) turning body axes into L, and the body rates ω
 //! relative to L (body axes, rad/s).
 
+mod descent;
 mod eom;
 mod runner;
 
@@ -147,6 +148,10 @@ pub struct FlightSettings {
     pub rows_every_s: Option<f64>,
     /// Keep the whole base's drag under power (OpenRocket's practice) instead of power-on drag.
     pub full_base_drag_under_power: bool,
+    /// With Dormand–Prince, integrate the point-mass descent under canopies by the L-stable
+    /// Rosenbrock method RODASP at the same tolerance (default), where the explicit method's
+    /// steps are held at its stability limit (decision 0018); `false` keeps Dormand–Prince.
+    pub stiff_descent: bool,
 }
 
 impl Default for FlightSettings {
@@ -157,6 +162,7 @@ impl Default for FlightSettings {
             max_steps: 1_000_000,
             rows_every_s: None,
             full_base_drag_under_power: false,
+            stiff_descent: true,
         }
     }
 }
@@ -225,7 +231,8 @@ pub struct Outcome {
     pub last: Sample,
     /// Accepted steps.
     pub steps: u64,
-    /// Derivative evaluations.
+    /// Derivative evaluations: the integrators' (`Stepper::evaluations`), and on the pad, where
+    /// nothing is integrated, the liftoff margin's.
     pub evaluations: u64,
 }
 

@@ -3,7 +3,7 @@
 //! termination).
 
 use crate::frames::{Body, Launch, Mat3, Vec3};
-use crate::ode::{self, StepError, Stepper, System};
+use crate::ode::{self, System};
 use crate::recorder::{Event, EventKind, Phase, Recorder, Sample, Termination};
 
 use super::eom::{angle_of_attack, attitude_matrix, nozzle_gyration, Chutes, Ctx};
@@ -55,6 +55,8 @@ pub(super) struct Runner<'a> {
     /// its end is the next step's start.
     pub(super) light_memo: [core::cell::Cell<Option<LightMemo>>; 2],
     pub(super) light_recent: core::cell::Cell<usize>,
+    /// The pad's force-margin evaluations, which stand in for the integrator's there.
+    pub(super) pad_evaluations: core::cell::Cell<u64>,
 }
 
 impl<'a> Runner<'a> {
@@ -96,6 +98,7 @@ impl<'a> Runner<'a> {
             r_o0: Vec3::zeros(),
             fixed_mass: None,
             fixed_ic_inv: None,
+            burn: None,
             dry: sim.vehicle.dry_moments(),
             descent_offset: None,
             nozzle_gyration: nozzle_gyration(&sim.vehicle),
@@ -115,6 +118,7 @@ impl<'a> Runner<'a> {
             probe_buf: Vec::new(),
             light_memo: [core::cell::Cell::new(None), core::cell::Cell::new(None)],
             light_recent: core::cell::Cell::new(0),
+            pad_evaluations: core::cell::Cell::new(0),
         }
     }
 
@@ -151,6 +155,11 @@ impl<'a> Runner<'a> {
         self.ctx.fixed_mass =
             if self.ctx.any_burning { None } else { Some(veh.mass_props_on(&self.ctx.dry, ta, &self.ctx.burning)) };
         self.ctx.fixed_ic_inv = self.ctx.fixed_mass.and_then(|p| (p.i_o - Mat3::steiner(p.m_kg, &p.r)).m.try_inverse());
+        self.ctx.burn = if self.ctx.any_burning {
+            crate::burn::BurnInterval::new(veh, &self.ctx.dry, (ta, tb), &self.ctx.burning)
+        } else {
+            None
+        };
         self.ctx.forget_last();
         self.ctx.descent_offset = None;
     }
@@ -200,11 +209,17 @@ impl<'a> Runner<'a> {
         rec.event(&Event { kind, sample }).map_err(|stop| SimError::Recorder { t_s: t, stop })
     }
 
+    /// The pad's force margin at (t, y) (`Ctx::pad_margin`), counted as a derivative evaluation.
+    pub(super) fn pad_margin(&self, t: f64, y: &State) -> Result<f64, SimError> {
+        self.pad_evaluations.set(self.pad_evaluations.get() + 1);
+        self.ctx.pad_margin(t, y)
+    }
+
     /// Value of an event function at (t, y).
     pub(super) fn probe(&self, p: &Probe, t: f64, y: &State) -> Result<f64, SimError> {
         let sim = self.ctx.sim;
         Ok(match p {
-            Probe::Liftoff => self.ctx.pad_margin(t, y)?,
+            Probe::Liftoff => self.pad_margin(t, y)?,
             Probe::RailExit => {
                 let r_o = Vec3::<Launch>::new(y[0], y[1], y[2]);
                 (r_o - self.ctx.r_o0).dot(&self.ctx.axis) - sim.rail_exit_travel_m()
@@ -269,9 +284,10 @@ impl<'a> Runner<'a> {
 
     pub(super) fn light_uncached(&self, t: f64, y: &State) -> (f64, f64) {
         let sim = self.ctx.sim;
-        let r = match &self.ctx.fixed_mass {
-            Some(p) => p.r,
-            None => sim.vehicle.mass_props_on(&self.ctx.dry, t, &self.ctx.burning).r,
+        let r = match (&self.ctx.fixed_mass, &self.ctx.burn) {
+            (Some(p), _) => p.r,
+            (None, Some(b)) => b.mass_props(t).r,
+            (None, None) => sim.vehicle.mass_props_on(&self.ctx.dry, t, &self.ctx.burning).r,
         };
         let w = if self.ctx.phase == Phase::Free { Vec3::<Body>::new(y[10], y[11], y[12]) } else { Vec3::zeros() };
         // The same arithmetic as the derivative's, so that both give the same bits.
@@ -490,7 +506,7 @@ impl<'a> Runner<'a> {
         self.ctx.r_o0 = Vec3::new(y[0], y[1], y[2]);
         let rows_every = sim.settings.rows_every_s;
         self.next_row_s = t;
-        let mut stepper: Stepper<N> = Stepper::new(sim.settings.method);
+        let mut stepper = super::descent::Integrators::new(&sim.settings);
         let last_burnout = sim.vehicle.last_burnout_s();
         self.set_interval(t);
         let mut f0 = [0.0; N];
@@ -504,7 +520,7 @@ impl<'a> Runner<'a> {
                 self.set_interval(t);
                 // Liftoff is also checked at an interval's start, for a thrust that jumps at a
                 // knot (spec: Liftoff and stall).
-                if self.ctx.phase == Phase::Pad && t >= 0.0 && self.ctx.pad_margin(t, &y)? > 0.0 {
+                if self.ctx.phase == Phase::Pad && t >= 0.0 && self.pad_margin(t, &y)? > 0.0 {
                     self.emit(rec, EventKind::Liftoff, t, &y)?;
                     self.ctx.phase = Phase::Rail;
                     self.lifted_off = true;
@@ -547,10 +563,13 @@ impl<'a> Runner<'a> {
                 break 'flight Termination::StepLimit;
             }
             let tb = self.ctx.interval.1;
-            stepper.step_into(&mut self.ctx, t, &y, &f0, tb, &mut step).map_err(|e| match e {
-                StepError::System(e) => e,
-                StepError::StepTooSmall { t_s } => SimError::StepTooSmall { t_s },
-            })?;
+            if self.ctx.phase == Phase::Pad {
+                // Nothing moves on the pad (spec: Pad): the interval needs no integration, only
+                // the liftoff margin at its end and, where it turns positive, its root.
+                *step = ode::Step::constant(t, tb, &y);
+            } else {
+                stepper.step_into(&mut self.ctx, t, &y, &f0, tb, &mut step)?;
+            }
             let step = &*step;
             self.steps += 1;
 
@@ -703,6 +722,7 @@ impl<'a> Runner<'a> {
                 fresh = true;
             }
         };
-        Ok(Outcome { termination, last: last_sample, steps: self.steps, evaluations: stepper.evaluations() })
+        let evaluations = stepper.evaluations() + self.pad_evaluations.get();
+        Ok(Outcome { termination, last: last_sample, steps: self.steps, evaluations })
     }
 }

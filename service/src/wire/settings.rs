@@ -88,6 +88,7 @@ impl SettingsSpec {
             max_steps: s.max_steps,
             rows_every_s: None,
             full_base_drag_under_power: false,
+            stiff_descent: true,
         };
         Ok(settings)
     }

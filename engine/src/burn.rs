@@ -1,0 +1,448 @@
+//! The burn's mass properties in closed form over one stop-time interval, and their exact time
+//! derivatives: what the equations of motion need at every evaluation while a motor burns
+//! (spec: Equations of motion, "Time derivatives of the mass properties"; decision 0017).
+//!
+//! Every thrust-curve knot is a stop time, so over one interval each burning motor's thrust is
+//! linear in t, the impulse delivered quadratic, and the propellant left, m_p0 (1 − I(t)/I_tot),
+//! quadratic too (`motor`). The propellant's centre is fixed in both layouts, so the assembly's
+//! mass and first moment are quadratics whose rates are exact; only a grain stack's core radius,
+//! the root of a cubic in the mass, is not a polynomial. It is found from a cubic Hermite guess
+//! through its exact values and rates at the interval's ends, corrected by Newton's method to
+//! rounding, so each evaluation costs a polynomial and one or two Newton steps instead of the
+//! three full solves and the binary searches of the central differences it replaces.
+//!
+//! Everything here is a function of t and the interval alone, never of the evaluations made
+//! before, so a flight gives the same bits whatever is asked of it (rows, events).
+
+use crate::frames::{Body, Mat3, Vec3};
+use crate::motor::{Grains, Propellant};
+use crate::vehicle::{DryMoments, MassProps, MassState, MotorMount, Vehicle, MIN_DIFF_INTERVAL_S};
+
+/// The most burning motors an interval's closed form holds; a vehicle with more burning at once
+/// keeps the central differences of `Vehicle::mass_state_on`.
+pub(crate) const MAX_BURNING: usize = 4;
+
+/// Newton steps allowed from the Hermite guess: it is good to 1e-12 of the core radius or
+/// better on the reference motors, so two steps reach rounding; the bound only stops a
+/// pathological geometry, which then keeps the best iterate inside the bracket.
+const GRAIN_NEWTON_MAX: usize = 8;
+
+/// A grain stack's constants, from `Grains` (RocketPy 1.13.0 `SolidMotor`).
+#[derive(Clone, Copy, Debug)]
+struct Stack {
+    /// Outer radius squared, m².
+    r_o2: f64,
+    /// Initial core radius and grain height, m.
+    r0_m: f64,
+    h0_m: f64,
+    /// The core radius at burnout, m.
+    r_end_m: f64,
+    /// 1/(N ρ), m³/kg: the volume of one grain per kilogram of the stack.
+    vol_per_kg: f64,
+    /// The grains' own Steiner sum about the stack's centre per kilogram, p² (N² − 1)/12, m².
+    steiner_per_kg: f64,
+    /// The stopping tolerance of Newton's method, m (as `Grains::inner_radius_and_height_m`).
+    tol_m: f64,
+    /// The cubic Hermite guess of the core radius in τ = t − ta.
+    guess: [f64; 4],
+}
+
+impl Stack {
+    fn new(g: &Grains) -> Self {
+        let n = f64::from(g.count);
+        let pitch = g.initial_height_m + g.separation_m;
+        Self {
+            r_o2: g.outer_radius_m * g.outer_radius_m,
+            r0_m: g.initial_inner_radius_m,
+            h0_m: g.initial_height_m,
+            r_end_m: g.outer_radius_m.min(g.initial_inner_radius_m + 0.5 * g.initial_height_m),
+            vol_per_kg: 1.0 / (n * g.density_kg_m3),
+            steiner_per_kg: pitch * pitch * (n * n - 1.0) / 12.0,
+            tol_m: 1e-15 * g.outer_radius_m.max(1e-300),
+            guess: [0.0; 4],
+        }
+    }
+
+    /// The grain height once the core has regressed to `r`: h = h0 − 2 (r − r_i0), both ends
+    /// burning at the core's rate (RocketPy 1.13.0 `SolidMotor.evaluate_geometry`).
+    #[inline]
+    fn height(&self, r: f64) -> f64 {
+        self.h0_m - 2.0 * (r - self.r0_m)
+    }
+
+    /// The burning area of one grain, 2π (r_o² − r² + r h) = −dV/dr, m².
+    #[inline]
+    fn burning_area(&self, r: f64) -> f64 {
+        2.0 * core::f64::consts::PI * (self.r_o2 - r * r + r * self.height(r))
+    }
+
+    /// The core radius when `mass_kg` is left: the root of π (r_o² − r²) h(r) = m/(N ρ) on
+    /// [r_i0, r_burnout] (the volume falls strictly there), by Newton's method from `guess`,
+    /// kept inside the bracket.
+    fn core_radius(&self, mass_kg: f64, guess: f64) -> f64 {
+        let v = mass_kg * self.vol_per_kg;
+        let (mut lo, mut hi) = (self.r0_m, self.r_end_m);
+        let mut r = guess.clamp(lo, hi);
+        for _ in 0..GRAIN_NEWTON_MAX {
+            let f = core::f64::consts::PI * (self.r_o2 - r * r) * self.height(r) - v;
+            if f > 0.0 {
+                lo = r;
+            } else {
+                hi = r;
+            }
+            let step = f / self.burning_area(r);
+            if !(step.abs() > self.tol_m) {
+                return (r + step).clamp(self.r0_m, self.r_end_m);
+            }
+            let next = r + step;
+            r = if next > lo && next < hi { next } else { 0.5 * (lo + hi) };
+        }
+        r
+    }
+
+    /// dr/dt of the core at radius `r` while the stack loses `mdot_kg_s`: dV/dt = ṁ/(N ρ) and
+    /// dV/dr = −A_b.
+    #[inline]
+    fn core_rate(&self, r: f64, mdot_kg_s: f64) -> f64 {
+        -mdot_kg_s * self.vol_per_kg / self.burning_area(r)
+    }
+}
+
+/// How a burning motor's propellant carries its inertia.
+#[derive(Clone, Copy, Debug)]
+enum Layout {
+    /// A solid cylinder: (transverse, axial) inertia per kilogram, m².
+    Lumped { it_per_kg: f64, ia_per_kg: f64 },
+    /// A BATES grain stack.
+    Grains(Stack),
+}
+
+/// One burning motor over the interval.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    /// Its index among the vehicle's motors.
+    k: usize,
+    /// The propellant's centre on the body axis, z from the nose tip, m.
+    z_m: f64,
+    /// The knot interval's start in flight time, s, and there the impulse delivered (N·s), the
+    /// thrust (N) and half the thrust's slope (N/s), as `ThrustCurve` keeps them.
+    t_knot_s: f64,
+    impulse_ns: f64,
+    thrust_n: f64,
+    half_slope: f64,
+    /// Initial propellant mass m_p0, kg, and 1/I_total, 1/(N·s).
+    m0_kg: f64,
+    inv_total_ns: f64,
+    layout: Layout,
+}
+
+impl Term {
+    /// The propellant left at `t` (kg) and its first and second rates: m_p0 (1 − I(t)/I_tot)
+    /// with I quadratic on the knot interval, the form of `Motor::propellant_mass_kg`.
+    #[inline]
+    fn mass(&self, t: f64) -> (f64, f64, f64) {
+        let dt = t - self.t_knot_s;
+        let impulse = self.impulse_ns + dt * (self.thrust_n + self.half_slope * dt);
+        let k = self.m0_kg * self.inv_total_ns;
+        let m = (self.m0_kg * (1.0 - impulse * self.inv_total_ns)).max(0.0);
+        (m, -k * (self.thrust_n + 2.0 * self.half_slope * dt), -k * 2.0 * self.half_slope)
+    }
+}
+
+/// The assembly's mass properties over one interval [ta, tb] in which motors burn, in closed form.
+#[derive(Clone, Debug)]
+pub(crate) struct BurnInterval {
+    ta: f64,
+    /// Whether the rates are kept: zero on intervals shorter than `MIN_DIFF_INTERVAL_S`, as the
+    /// spec sets them there.
+    rates: bool,
+    dry: DryMoments,
+    terms: [Option<Term>; MAX_BURNING],
+}
+
+impl BurnInterval {
+    /// The closed form over [ta, tb] of the motors `burning` there, or `None` where it does not
+    /// apply (more than `MAX_BURNING` burning, or a propellant layout it does not know), which
+    /// keeps the central differences.
+    pub(crate) fn new(veh: &Vehicle, dry: &DryMoments, (ta, tb): (f64, f64), burning: &[bool]) -> Option<Self> {
+        let mut terms = [None; MAX_BURNING];
+        let mut n = 0;
+        for (k, mm) in veh.motors.iter().enumerate() {
+            if !burning.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            if n == MAX_BURNING {
+                return None;
+            }
+            terms[n] = Some(Term::new(k, mm, ta, tb)?);
+            n += 1;
+        }
+        Some(Self { ta, rates: tb - ta >= MIN_DIFF_INTERVAL_S, dry: *dry, terms })
+    }
+
+    /// The mass properties at `t` in [ta, tb] with their exact rates, and each burning motor's
+    /// (ṁ_k, m̈_k) into `rates[k]` (zero for the others): what `Vehicle::mass_state_on` gives
+    /// by central differences.
+    #[inline]
+    pub(crate) fn mass_state(&self, t: f64, rates: &mut [(f64, f64)]) -> MassState {
+        self.eval(t, rates, self.rates)
+    }
+
+    /// The mass properties at `t` without their rates (the event probes' centre of mass).
+    #[inline]
+    pub(crate) fn mass_props(&self, t: f64) -> MassProps {
+        self.eval(t, &mut [], false).p
+    }
+
+    #[inline(always)]
+    fn eval(&self, t: f64, rates: &mut [(f64, f64)], with_rates: bool) -> MassState {
+        for r in rates.iter_mut() {
+            *r = (0.0, 0.0);
+        }
+        let (mut m, mut first, i_o) = (self.dry.0, self.dry.1, &self.dry.2.m);
+        let mut diag = [i_o[(0, 0)], i_o[(1, 1)], i_o[(2, 2)]];
+        let (mut mdot, mut mddot, mut first_dot, mut first_ddot) = (0.0, 0.0, 0.0, 0.0);
+        let (mut diag_dot_t, mut diag_dot_a) = (0.0, 0.0);
+        let tau = t - self.ta;
+        for term in self.terms.iter().flatten() {
+            let (p_kg, p_dot, p_ddot) = term.mass(t);
+            let z = term.z_m;
+            // The propellant's own inertia about its centre and its rate (chain rule through
+            // the mass, and for grains through the core radius).
+            let ((it, ia), (it_dot, ia_dot)) = match &term.layout {
+                Layout::Lumped { it_per_kg, ia_per_kg } => {
+                    ((p_kg * it_per_kg, p_kg * ia_per_kg), (p_dot * it_per_kg, p_dot * ia_per_kg))
+                }
+                Layout::Grains(s) => {
+                    if p_kg > 0.0 {
+                        let g = &s.guess;
+                        let guess = g[0] + tau * (g[1] + tau * (g[2] + tau * g[3]));
+                        let r = s.core_radius(p_kg, guess);
+                        let h = s.height(r);
+                        let r_dot = s.core_rate(r, p_dot);
+                        let h_dot = -2.0 * r_dot;
+                        // Each grain a hollow cylinder, I_t = m[(r_o² + r_i²)/4 + h²/12],
+                        // I_a = m (r_o² + r_i²)/2, with the grains' Steiner sum about the
+                        // stack's centre (Beer & Johnston; RocketPy 1.13.0
+                        // SolidMotor.propellant_I_11/33; `Grains::inertia_kgm2`).
+                        let sum2 = s.r_o2 + r * r;
+                        let per_kg = sum2 / 4.0 + h * h / 12.0 + s.steiner_per_kg;
+                        let per_kg_dot = 0.5 * r * r_dot + h * h_dot / 6.0;
+                        (
+                            (p_kg * per_kg, 0.5 * p_kg * sum2),
+                            (p_dot * per_kg + p_kg * per_kg_dot, 0.5 * p_dot * sum2 + p_kg * r * r_dot),
+                        )
+                    } else {
+                        ((0.0, 0.0), (0.0, 0.0))
+                    }
+                }
+            };
+            if let Some(slot) = rates.get_mut(term.k) {
+                *slot = (p_dot, p_ddot);
+            }
+            if p_kg > 0.0 {
+                // The propellant on the axis at c = (0, 0, z): Steiner diag(m z², m z², 0), added
+                // as `Vehicle::sums_keeping` adds it.
+                m += p_kg;
+                first += Vec3::new(0.0, 0.0, z) * p_kg;
+                let st = z * z * p_kg;
+                diag[0] = (diag[0] + it) + st;
+                diag[1] = (diag[1] + it) + st;
+                diag[2] = (diag[2] + ia) + 0.0;
+            }
+            mdot += p_dot;
+            mddot += p_ddot;
+            first_dot += z * p_dot;
+            first_ddot += z * p_ddot;
+            diag_dot_t += it_dot + z * z * p_dot;
+            diag_dot_a += ia_dot;
+        }
+        let mut i_o = self.dry.2;
+        for (j, d) in diag.iter().enumerate() {
+            i_o.m[(j, j)] = *d;
+        }
+        let r = first * (1.0 / m);
+        let p = MassProps { m_kg: m, r, i_o };
+        if !with_rates {
+            for r in rates.iter_mut() {
+                *r = (0.0, 0.0);
+            }
+            return MassState { p, mdot: 0.0, r_dot: Vec3::zeros(), r_ddot: Vec3::zeros(), i_o_dot: Mat3::zeros() };
+        }
+        // first = m r: first′ = m r′ + ṁ r and first″ = m r″ + 2ṁ r′ + m̈ r, solved for the
+        // rates of the centre (only its axial component moves: the propellant is on the axis).
+        let inv_m = 1.0 / m;
+        let rz_dot = (first_dot - r.z() * mdot) * inv_m;
+        let rz_ddot = (first_ddot - 2.0 * rz_dot * mdot - r.z() * mddot) * inv_m;
+        let r_xy = Vec3::<Body>::new(r.x(), r.y(), 0.0);
+        // The dry centre's off-axis part (if any) moves with 1/m: r_xy′ = −r_xy ṁ/m.
+        let r_xy_dot = r_xy * (-mdot * inv_m);
+        let r_xy_ddot = (r_xy_dot * (-2.0 * mdot) - r_xy * mddot) * inv_m;
+        MassState {
+            p,
+            mdot,
+            r_dot: Vec3::new(r_xy_dot.x(), r_xy_dot.y(), rz_dot),
+            r_ddot: Vec3::new(r_xy_ddot.x(), r_xy_ddot.y(), rz_ddot),
+            i_o_dot: Mat3::diag(diag_dot_t, diag_dot_t, diag_dot_a),
+        }
+    }
+}
+
+impl Term {
+    fn new(k: usize, mm: &MotorMount, ta: f64, tb: f64) -> Option<Self> {
+        let motor = &mm.motor;
+        let curve = &motor.curve;
+        let knots = curve.knots_s();
+        let thrusts = curve.thrusts_n();
+        // The knot interval holding the stop-time interval (every knot is a stop time, so it
+        // holds all of it), found at its middle in the motor's time.
+        let mid = (0.5 * (ta + tb) - mm.ignition_s).clamp(0.0, motor.burn_time_s());
+        let i = knots.partition_point(|&x| x <= mid).saturating_sub(1).min(knots.len() - 2);
+        let total = curve.total_impulse_ns();
+        let layout = match &motor.propellant {
+            Propellant::Lumped { mass_kg: _, cg_m: _, length_m, radius_m } => {
+                // A solid cylinder, I_t = m(3r² + L²)/12, I_a = m r²/2 (`Propellant::inertia_kgm2`).
+                let r2 = radius_m * radius_m;
+                Layout::Lumped { it_per_kg: 0.25 * r2 + length_m * length_m * (1.0 / 12.0), ia_per_kg: 0.5 * r2 }
+            }
+            Propellant::Grains(g) => Layout::Grains(Stack::new(g)),
+            // A tabulated propellant's centre moves and its flow is not −F/c: it keeps the
+            // central differences of its table.
+            Propellant::Table(_) => return None,
+        };
+        let mut term = Self {
+            k,
+            z_m: -mm.nozzle_station_m + motor.propellant.cg_m(),
+            t_knot_s: mm.ignition_s + knots[i],
+            impulse_ns: curve.impulse_ns(knots[i]),
+            thrust_n: thrusts[i],
+            half_slope: 0.5 * ((thrusts[i + 1] - thrusts[i]) / (knots[i + 1] - knots[i])),
+            m0_kg: motor.propellant.initial_mass_kg(),
+            inv_total_ns: if total > 0.0 { 1.0 / total } else { 0.0 },
+            layout,
+        };
+        if let (Layout::Grains(mut s), Propellant::Grains(g)) = (term.layout, &motor.propellant) {
+            // The guess: the cubic Hermite through the exact core radius and its rate at both
+            // ends (HNW 1993, II.6, eq. 6.7), in τ = t − ta.
+            let end = |t: f64| {
+                let (m, mdot, _) = term.mass(t);
+                let r = g.inner_radius_and_height_m(m).0;
+                (r, if m > 0.0 { s.core_rate(r, mdot) } else { 0.0 })
+            };
+            let ((r_a, d_a), (r_b, d_b)) = (end(ta), end(tb));
+            let w = tb - ta;
+            s.guess = if w > 0.0 {
+                let slope = (r_b - r_a) / w;
+                [r_a, d_a, (3.0 * slope - 2.0 * d_a - d_b) / w, (d_a + d_b - 2.0 * slope) / (w * w)]
+            } else {
+                [r_a, 0.0, 0.0, 0.0]
+            };
+            term.layout = Layout::Grains(s);
+        }
+        Some(term)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{no_aero, vehicle};
+    use crate::motor::Motor;
+
+    fn grains_vehicle() -> Vehicle {
+        let mut veh = vehicle(no_aero(), true);
+        let g = Grains {
+            count: 5,
+            density_kg_m3: 1815.0,
+            outer_radius_m: 0.033,
+            initial_inner_radius_m: 0.015,
+            initial_height_m: 0.12,
+            separation_m: 0.005,
+            cg_m: 0.397,
+        };
+        let m0 = g.initial_mass_kg();
+        let mm = &mut veh.motors[0];
+        mm.motor = Motor { propellant: Propellant::Grains(g), ..mm.motor.clone() };
+        assert!(m0 > 0.0);
+        veh
+    }
+
+    /// The closed form's properties are the assembly's (`Vehicle::mass_props`) to rounding, at
+    /// every point of every knot interval of the burn, for a lumped and a grain propellant: the
+    /// mass and centre are the same arithmetic (measured equal), the inertia's diagonal comes
+    /// through Newton's method to the same root within its tolerance of 1e-15 r_o (measured
+    /// 2.2e-16 relative; 1e-14 allows the inertia's sensitivity to r_i on other grains).
+    #[test]
+    fn analytic_closed_form_props_are_the_assembly_s() {
+        for veh in [vehicle(no_aero(), true), grains_vehicle()] {
+            let dry = veh.dry_moments();
+            let mm = &veh.motors[0];
+            let knots: Vec<f64> = mm.motor.curve.knots_s().iter().map(|k| k + mm.ignition_s).collect();
+            for w in knots.windows(2) {
+                let b = BurnInterval::new(&veh, &dry, (w[0], w[1]), &[true]).expect("one known motor");
+                for j in 0..=20 {
+                    let t = w[0] + (w[1] - w[0]) * f64::from(j) / 20.0;
+                    let (a, e) = (b.mass_props(t), veh.mass_props(t, &[true]));
+                    assert!((a.m_kg / e.m_kg - 1.0).abs() < 1e-14, "t = {t}: m {} vs {}", a.m_kg, e.m_kg);
+                    assert!((a.r.z() / e.r.z() - 1.0).abs() < 1e-14, "t = {t}: r_z");
+                    for d in 0..3 {
+                        let (x, y) = (a.i_o.m[(d, d)], e.i_o.m[(d, d)]);
+                        assert!((x / y - 1.0).abs() < 1e-13, "t = {t}: I_O[{d}] {x} vs {y}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The exact rates against the central differences they replace, in the middle of each knot
+    /// interval (where the differences' stencil is not clipped), h = 1e-4 s. The mass is
+    /// quadratic, so its differences are exact but for rounding: ε m/h ≈ 2e-12 kg/s against
+    /// ṁ ~ 0.5 kg/s for ṁ (measured 1e-11 relative), ε m/h² ≈ 2e-8 kg/s² for m̈ (9e-8
+    /// relative). r′ and İ_O carry the truncation h² f‴/6 as well (measured 2e-8 and 3e-8), and
+    /// r″'s second difference the rounding ε |r|/h² ≈ 2e-8 m/s² against r″ ~ 1e-3 m/s² (1.2e-5
+    /// relative): the differences' error, which the closed form removes.
+    #[test]
+    fn analytic_rates_match_the_central_differences() {
+        for veh in [vehicle(no_aero(), true), grains_vehicle()] {
+            let dry = veh.dry_moments();
+            let mm = &veh.motors[0];
+            let knots: Vec<f64> = mm.motor.curve.knots_s().iter().map(|k| k + mm.ignition_s).collect();
+            for w in knots.windows(2) {
+                let iv = (w[0], w[1]);
+                let t = 0.5 * (w[0] + w[1]);
+                let b = BurnInterval::new(&veh, &dry, iv, &[true]).unwrap();
+                let (mut ra, mut re) = ([(0.0, 0.0); 4], [(0.0, 0.0); 4]);
+                let a = b.mass_state(t, &mut ra);
+                let e = veh.mass_state_on(&dry, t, iv, &[true], true, &mut re);
+                let close = |x: f64, y: f64, tol: f64, what: &str| {
+                    assert!((x - y).abs() <= tol * y.abs().max(1e-12), "t = {t}: {what} {x} vs {y}");
+                };
+                close(a.mdot, e.mdot, 1e-10, "ṁ");
+                close(ra[0].0, re[0].0, 1e-10, "ṁ_k");
+                close(ra[0].1, re[0].1, 1e-6, "m̈_k");
+                close(a.r_dot.z(), e.r_dot.z(), 1e-7, "r′");
+                close(a.r_ddot.z(), e.r_ddot.z(), 5e-5, "r″");
+                for d in 0..3 {
+                    close(a.i_o_dot.m[(d, d)], e.i_o_dot.m[(d, d)], 1e-7, "İ_O");
+                }
+            }
+        }
+    }
+
+    /// The core radius from the Hermite guess and Newton's method is `Grains`' own root to its
+    /// tolerance, and two Newton steps suffice from the guess (the guess is good to 1e-12 m on
+    /// this motor's knot intervals).
+    #[test]
+    fn analytic_core_radius_is_the_grain_solvers_root() {
+        let veh = grains_vehicle();
+        let Propellant::Grains(g) = &veh.motors[0].motor.propellant else { unreachable!() };
+        let s = Stack::new(g);
+        let m0 = g.initial_mass_kg();
+        for j in 1..100 {
+            let m = m0 * f64::from(j) / 100.0;
+            let exact = g.inner_radius_and_height_m(m).0;
+            let from_far = s.core_radius(m, s.r0_m);
+            assert!((from_far - exact).abs() < 1e-14, "m = {m}: {from_far} vs {exact}");
+        }
+    }
+}
