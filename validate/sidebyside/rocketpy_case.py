@@ -291,6 +291,8 @@ def main():
     ap.add_argument("--inputs", required=True, help="a <case>_inputs.json")
     ap.add_argument("--variant", required=True, help="<drag>_<environment>, e.g. a_calm")
     ap.add_argument("--repeats", type=int, default=5, help="flights timed (the median is reported)")
+    ap.add_argument("--rtol", type=float, help="Flight's rtol instead of its default (1e-6)")
+    ap.add_argument("--atol", type=float, help="Flight's atol for every component instead of its default")
     a = ap.parse_args()
     with open(a.inputs) as f:
         case = json.load(f)
@@ -301,6 +303,10 @@ def main():
     try:
         with tempfile.TemporaryDirectory() as tmp:
             rk, env, kw, _ = flight(case, drag, env_key, tmp, build_only=True)
+            if a.rtol is not None:
+                kw["rtol"] = a.rtol
+            if a.atol is not None:
+                kw["atol"] = 13 * [a.atol]
             walls = []
             fl = None
             for _ in range(max(1, a.repeats)):
@@ -312,6 +318,8 @@ def main():
             rocketpy_ms_all=[1e3 * w for w in walls],
             rocketpy_apogee_m_agl=float(fl.apogee - env.elevation),
             rocketpy_steps=len(fl.solution),
+            rocketpy_impact_x_m=float(fl.x_impact),
+            rocketpy_impact_y_m=float(fl.y_impact),
         )
     except Unsupported as e:
         out.update(error={"field": e.field, "reason": e.reason})

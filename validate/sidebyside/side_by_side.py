@@ -156,6 +156,7 @@ def main():
                     ratio=r["rocketpy_ms"] / hpr_ms,
                     hpr_evaluations=summary["evaluations"],
                     hpr_steps=summary["steps"],
+                    hpr_us_per_evaluation=1e3 * hpr_ms / summary["evaluations"],
                     rocketpy_ms_all=r["rocketpy_ms_all"],
                     hpr_ms_all=[1e3 * p for p in per],
                     rocketpy_apogee_m_agl=r["rocketpy_apogee_m_agl"],
