@@ -341,7 +341,7 @@ async fn regress_issue_11_5_single_flight_cancelled_inside_the_integrator() {
 /// evaluations a run) would take days of both cores; its cost estimate (runs × the unperturbed flight's derivative evaluations) is
 /// over the budget and it is refused before the 200. Before, it was accepted. (At the adaptive
 /// default that descent is no longer expensive: the stiff descent flies it in 4,291 evaluations,
-/// decision 0026.)
+/// decision 0032.)
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn regress_issue_11_5_sweep_cost_estimate_refuses_before_the_200() {
     let (addr, _) = start(small()).await;

@@ -168,7 +168,7 @@ impl Ctx<'_> {
             m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
             // Kept whenever the motor burns, even where ṁ is zero (the thrust's end at burnout):
             // m̈ is not, and dropping its term there put a jump into the last stage of the step
-            // that ends at burnout (decision 0024).
+            // that ends at burnout (decision 0030).
             let (mdot_k, mddot_k) = match rates.get(k) {
                 Some(r) => *r,
                 None => veh.motor_rates(k, t, self.interval, true),
