@@ -3405,6 +3405,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: Malformed JSON
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: An API key is required (when the server has keys)
         '408':
           content:
             application/json:
@@ -3429,6 +3435,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: A value is wrong; `path` names it
+        '429':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: The key's rate, streams or quota are used up (see Retry-After)
         '503':
           content:
             application/json:
@@ -3518,6 +3530,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: Malformed JSON
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: An API key is required (when the server has keys)
         '408':
           content:
             application/json:
@@ -3542,6 +3560,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: A value is wrong; `path` names it
+        '429':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: The key's rate, streams or quota are used up (see Retry-After)
         '503':
           content:
             application/json:
@@ -3641,6 +3665,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: Malformed JSON
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: An API key is required (when the server has keys)
         '408':
           content:
             application/json:
@@ -3665,6 +3695,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
           description: A value is wrong (`invalid_value`), or the sweep is over the server's budget (`over_budget`); `path` names it
+        '429':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ErrorBody'
+          description: The key's rate, streams or quota are used up (see Retry-After)
         '503':
           content:
             application/json:

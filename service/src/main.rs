@@ -92,6 +92,8 @@ impl Format {
     }
 }
 
+// One value, parsed once at start: the size of `Serve`'s settings costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Fly one flight and print its events, rows and summary as NDJSON.
@@ -170,6 +172,9 @@ enum Command {
         #[arg(long, default_value_t = DEFAULT_MAX_INPUT_BYTES)]
         max_input_bytes: u64,
     },
+    /// Print the SHA-256 of an API key read from stdin, for HPR_API_KEYS or HPR_API_KEYS_FILE
+    /// (the server stores only hashes).
+    HashKey,
     /// Serve the HTTP API (settings from flags or HPR_* environment variables).
     Serve {
         #[command(flatten)]
@@ -256,6 +261,13 @@ fn serve(settings: hpr_service::server::Settings) -> Result<(), Failure> {
         tracing::info!(settings = %shown, pool_threads = state.pool_threads(), "settings");
         let mut err = std::io::stderr();
         let _ = writeln!(err, "hpr: settings {shown} (sweep pool: {} threads)", state.pool_threads());
+        if let Some(keys) = &state.0.keys {
+            let _ = writeln!(
+                err,
+                "hpr: API keys required on every route but /healthz, /readyz and the docs: {}",
+                keys.names().join(", ")
+            );
+        }
         for warning in settings.warnings() {
             tracing::warn!("{warning}");
             let _ = writeln!(err, "hpr: warning: {warning}");
@@ -337,6 +349,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let mut out = BufWriter::new(stdout.lock());
             out.write_all(table.ndjson().as_bytes()).map_err(output_error)?;
             out.flush().map_err(output_error)
+        }
+        Command::HashKey => {
+            let mut key = String::new();
+            std::io::stdin().read_line(&mut key).map_err(|e| format!("stdin: {e}"))?;
+            let key = key.trim_end_matches(['\n', '\r']);
+            if key.len() < 16 {
+                return Err("a key of at least 16 characters, on stdin".into());
+            }
+            let mut out = stdout.lock();
+            writeln!(out, "{}", hpr_service::server::auth::hash_hex(key)).map_err(output_error)
         }
         Command::Fly { file, example, rows_every, format, units, limits, max_rows, max_input_bytes } => {
             let flight = load(file, example, max_input_bytes)?;

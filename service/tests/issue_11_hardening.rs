@@ -62,8 +62,8 @@ async fn eventually(what: &str, limit: Duration, f: impl Fn() -> bool) -> Durati
     t0.elapsed()
 }
 
-/// A flight that costs seconds of a core and streams nothing but its summary: RK4 at 1e-4 s
-/// with the step cap raised to 10^6 (about 4·10^6 derivative evaluations).
+/// A flight that costs a good part of a second of a core (0.65 s measured here, alone) and
+/// streams nothing but its summary: RK4 at 1e-4 s with the step cap raised to 10^6.
 fn slow_flight() -> Value {
     json!({"example": "hpr54-j",
            "overrides": {"/settings/integrator": "rk4", "/settings/rk4_step_s": 1e-4, "/settings/max_steps": 1_000_000},
@@ -561,4 +561,227 @@ fn regress_issue_11_9_input_size_is_bounded() {
         assert!(err.contains("larger than 1000 bytes"), "{sub}: {err}");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+// ---- Exposure: API keys, limits, metrics, headers, readiness --------------------------------
+
+fn keyed(extra: Settings) -> Settings {
+    let key = hpr_service::server::auth::hash_hex("ci-key-0123456789abcdef");
+    let other = hpr_service::server::auth::hash_hex("other-key-0123456789abcdef");
+    Settings { api_keys: vec![format!("ci:{key}"), format!("other:{other}")], ..extra }
+}
+
+/// With keys configured: no key (or a wrong one) is a 401 with `WWW-Authenticate`, on every
+/// route but the probes and the docs, /metrics included; either header carries a key.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn regress_issue_11_exposure_keys_required() {
+    let (addr, _) = start(keyed(small())).await;
+    for (method, path) in [("GET", "/examples"), ("GET", "/metrics"), ("POST", "/flights")] {
+        let (code, head, body) = request(addr, method, path, "Content-Type: application/json\r\n", "{}").await;
+        assert_eq!(code, 401, "{path}: {head}");
+        assert!(head.to_ascii_lowercase().contains("www-authenticate: bearer"), "{head}");
+        assert!(body.contains("\"unauthorized\""), "{body}");
+        let (code, _, _) =
+            request(addr, method, path, "Content-Type: application/json\r\nx-api-key: not-a-key\r\n", "{}").await;
+        assert_eq!(code, 401, "{path}");
+    }
+    for h in ["x-api-key: ci-key-0123456789abcdef\r\n", "Authorization: Bearer ci-key-0123456789abcdef\r\n"] {
+        let (code, _, _) = request(addr, "GET", "/examples", h, "").await;
+        assert_eq!(code, 200, "{h}");
+    }
+    assert_eq!(request(addr, "GET", "/healthz", "", "").await.0, 200);
+    assert_eq!(request(addr, "GET", "/readyz", "", "").await.0, 200);
+    let (code, head, _) = request(addr, "GET", "/docs/", "", "").await;
+    assert_eq!(code, 200);
+    let h = head.to_ascii_lowercase();
+    assert!(h.contains("x-content-type-options: nosniff"), "{head}");
+    assert!(h.contains("content-security-policy: default-src 'self'") && h.contains("x-frame-options: deny"), "{head}");
+    // The same keys from a file of hashes (HPR_API_KEYS_FILE), its hash printed by `hpr hash-key`.
+    let mut hk = std::process::Command::new(env!("CARGO_BIN_EXE_hpr"))
+        .arg("hash-key")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write;
+        hk.stdin.take().unwrap().write_all(b"file-key-0123456789abcdef\n").unwrap();
+    }
+    let out = hk.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let hash = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(hash.trim(), hpr_service::server::auth::hash_hex("file-key-0123456789abcdef"));
+    let file = std::env::temp_dir().join(format!("hpr-keys-{}", std::process::id()));
+    std::fs::write(&file, format!("# name sha256\nfromfile {}\n", hash.trim())).unwrap();
+    let (addr, _) = start(Settings { api_keys_file: Some(file.clone()), ..small() }).await;
+    assert_eq!(request(addr, "GET", "/examples", "", "").await.0, 401);
+    assert_eq!(request(addr, "GET", "/examples", "x-api-key: file-key-0123456789abcdef\r\n", "").await.0, 200);
+    std::fs::remove_file(&file).ok();
+}
+
+/// A key over its rate gets 429 `rate_limited` with Retry-After, and the other key is not held
+/// back; a key with as many streams open as it may gets 429 `quota_exceeded`, so one key cannot
+/// take every slot; a key whose evaluation quota is used up is refused a sweep.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn regress_issue_11_exposure_rate_streams_and_quota() {
+    let (addr, _) = start(keyed(Settings { key_rate_per_s: 1.0, key_burst: 3.0, key_streams: 1, ..small() })).await;
+    let ci = "x-api-key: ci-key-0123456789abcdef\r\n";
+    let other = "x-api-key: other-key-0123456789abcdef\r\n";
+    let codes: Vec<u16> = {
+        let mut v = Vec::new();
+        for _ in 0..5 {
+            v.push(request(addr, "GET", "/examples", ci, "").await.0);
+        }
+        v
+    };
+    assert_eq!(&codes[..3], &[200, 200, 200], "{codes:?}");
+    assert_eq!(codes[4], 429, "{codes:?}");
+    let (_, head, body) = request(addr, "GET", "/examples", ci, "").await;
+    assert!(body.contains("rate_limited") && head.to_ascii_lowercase().contains("retry-after:"), "{head}{body}");
+    assert_eq!(request(addr, "GET", "/examples", other, "").await.0, 200);
+    // One stream at a time for `other`: hold one open and ask for another.
+    let mut held = TcpStream::connect(addr).await.unwrap();
+    let body = slow_flight().to_string();
+    let req = format!(
+        "POST /flights HTTP/1.1\r\nHost: x\r\n{other}Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    );
+    held.write_all(req.as_bytes()).await.unwrap();
+    let mut first = [0u8; 12];
+    timeout(WAIT, held.read_exact(&mut first)).await.unwrap().unwrap();
+    let (code, _, body) = request(
+        addr,
+        "POST",
+        "/flights",
+        &format!("{other}Content-Type: application/json\r\n"),
+        &slow_flight().to_string(),
+    )
+    .await;
+    assert_eq!(code, 429, "{body}");
+    assert!(body.contains("quota_exceeded") && body.contains("streams"), "{body}");
+    drop(held);
+    // The quota of evaluations: a key with a budget of 10^5 is refused a 100-run sweep.
+    let (addr, _) = start(keyed(Settings { key_quota_evaluations: 100_000, ..small() })).await;
+    let sweep = json!({"example": "hpr54-j", "runs": 100, "seed": 1}).to_string();
+    let (code, _, body) =
+        request(addr, "POST", "/sweeps", &format!("{ci}Content-Type: application/json\r\n"), &sweep).await;
+    assert_eq!(code, 429, "{body}");
+    assert!(body.contains("quota_exceeded") && body.contains("evaluations"), "{body}");
+}
+
+/// `/metrics` on its own listener (`HPR_METRICS_ADDR`) and not on the main one.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn regress_issue_11_exposure_metrics_listener() {
+    let probe = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let maddr = probe.local_addr().unwrap();
+    drop(probe);
+    let (addr, _) = start(Settings { metrics_addr: Some(maddr), ..small() }).await;
+    assert_eq!(request(addr, "GET", "/metrics", "", "").await.0, 404);
+    let mut ok = false;
+    for _ in 0..100 {
+        if let Ok(mut s) = TcpStream::connect(maddr).await {
+            s.write_all(b"GET /metrics HTTP/1.0\r\nHost: x\r\n\r\n").await.unwrap();
+            let mut out = String::new();
+            s.read_to_string(&mut out).await.unwrap();
+            ok = out.contains("hpr_connections_open");
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    assert!(ok, "metrics on {maddr}");
+}
+
+/// A flight of several seconds of a core (RK4 at 1e-5 s, 5·10^6 steps allowed; about 1 s a
+/// million steps here), for the tests that need work still running after a wait.
+fn slower_flight() -> Value {
+    json!({"example": "hpr54-j",
+           "overrides": {"/settings/integrator": "rk4", "/settings/rk4_step_s": 1e-5, "/settings/max_steps": 5_000_000},
+           "output": {"rows_every_s": 0}})
+}
+
+/// `/readyz` says 503 while jobs wait and none has finished for `HPR_WEDGED_S` (0.5 s here: a
+/// flight of seconds alone on the workers), and 200 again once it ends.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn regress_issue_11_exposure_readyz_when_wedged() {
+    let (addr, state) = start(Settings { wedged_s: 0.5, max_steps: 5_000_000, ..small() }).await;
+    assert_eq!(request(addr, "GET", "/readyz", "", "").await.0, 200);
+    let flight = tokio::spawn(async move { post_json(addr, "/flights", &slower_flight()).await });
+    eventually("the flight running", WAIT, || state.pool_busy() == 1).await;
+    tokio::time::sleep(Duration::from_millis(900)).await;
+    let (code, _, body) = request(addr, "GET", "/readyz", "", "").await;
+    assert_eq!(code, 503, "{body}");
+    assert!(body.contains("HPR_WEDGED_S"), "{body}");
+    let (code, _, _) = flight.await.unwrap();
+    assert_eq!(code, 200);
+    assert_eq!(request(addr, "GET", "/readyz", "", "").await.0, 200);
+}
+
+/// Fair slots: with several keys, the last free slot of a kind goes only to a key that holds
+/// none of that kind. Two flight slots: `ci` holds one and is refused the last (503 naming the
+/// rule, with Retry-After), which `other` then gets.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn regress_issue_11_exposure_fair_slots_between_keys() {
+    let (addr, state) = start(keyed(Settings { max_flights: 2, max_steps: 5_000_000, ..small() })).await;
+    let ci = "x-api-key: ci-key-0123456789abcdef\r\nContent-Type: application/json\r\n";
+    let other = "x-api-key: other-key-0123456789abcdef\r\nContent-Type: application/json\r\n";
+    let body = slower_flight().to_string();
+    let mut held = TcpStream::connect(addr).await.unwrap();
+    let req = format!("POST /flights HTTP/1.1\r\nHost: x\r\n{ci}Content-Length: {}\r\n\r\n{body}", body.len());
+    held.write_all(req.as_bytes()).await.unwrap();
+    let mut first = [0u8; 12];
+    timeout(WAIT, held.read_exact(&mut first)).await.unwrap().unwrap();
+    assert_eq!(&first, b"HTTP/1.1 200");
+    let (code, head, reason) = request(addr, "POST", "/flights", ci, &body).await;
+    assert_eq!(code, 503, "{reason}");
+    assert!(reason.contains("kept for a key that holds none"), "{reason}");
+    assert!(head.to_ascii_lowercase().contains("retry-after:"), "{head}");
+    let quick = json!({"example": "hpr54-j", "output": {"rows_every_s": 0}}).to_string();
+    let (code, _, out) = request(addr, "POST", "/flights", other, &quick).await;
+    assert_eq!(code, 200, "{out}");
+    assert_eq!(lines(&out).last().unwrap()["type"], "summary");
+    drop(held);
+    eventually("the held flight stopped", WAIT, || state.pool_busy() == 0).await;
+}
+
+/// The start-up lines: bound to a public address with no keys, the server says that anyone
+/// who reaches it can run work; with keys it names them instead (never their hashes). On
+/// loopback with no keys it says neither.
+#[test]
+fn regress_issue_11_exposure_start_up_message() {
+    use std::io::BufRead;
+    let hash = hpr_service::server::auth::hash_hex("ci-key-0123456789abcdef");
+    let cases: [(&str, Option<String>, &str, &str); 3] = [
+        ("0.0.0.0:0", None, "with no API keys", "API keys required"),
+        (
+            "0.0.0.0:0",
+            Some(format!("ci:{hash}")),
+            "API keys required on every route but /healthz, /readyz and the docs: ci",
+            "with no API keys",
+        ),
+        ("127.0.0.1:0", None, "listening on 127.0.0.1", "API keys"),
+    ];
+    for (addr, keys, wanted, unwanted) in cases {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_hpr"));
+        cmd.args(["serve", "--addr", addr]).env("RUST_LOG", "warn").stderr(std::process::Stdio::piped());
+        cmd.env_remove("HPR_API_KEYS").env_remove("HPR_API_KEYS_FILE");
+        if let Some(k) = &keys {
+            cmd.env("HPR_API_KEYS", k);
+        }
+        let mut child = cmd.spawn().unwrap();
+        let mut text = String::new();
+        let mut err = std::io::BufReader::new(child.stderr.take().unwrap());
+        let t0 = Instant::now();
+        while !text.contains("hpr: listening on ") && t0.elapsed() < WAIT {
+            let mut line = String::new();
+            if err.read_line(&mut line).unwrap() == 0 {
+                break;
+            }
+            text.push_str(&line);
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+        assert!(text.contains(wanted), "{addr} {keys:?}: {text}");
+        assert!(!text.contains(unwanted), "{addr} {keys:?}: {text}");
+        assert!(!text.contains(&hash), "the hash is never printed: {text}");
+    }
 }

@@ -51,6 +51,6 @@ fn regress_errors_use_the_envelope() {
             }
         }
     }
-    // 6 errors each for the three POSTs (400, 408, 413, 415, 422, 503), a 404 and a 503.
-    assert_eq!(n, 20);
+    // 8 errors each for the three POSTs (400, 401, 408, 413, 415, 422, 429, 503), a 404 and a 503.
+    assert_eq!(n, 26);
 }

@@ -10,6 +10,7 @@
 //! the work at its next integrator step; the stream then ends with an error line. See
 //! docs/service.md for every limit and docs/decisions/0018-service-budgets-and-isolation.md.
 
+pub mod auth;
 pub mod conn;
 pub mod error;
 mod log;
@@ -133,6 +134,32 @@ pub struct Settings {
     /// Serve `/metrics` on this address instead of the main one (e.g. 127.0.0.1:9090).
     #[arg(long, env = "HPR_METRICS_ADDR")]
     pub metrics_addr: Option<SocketAddr>,
+    /// API keys, comma-separated `name:sha256hex` (`hpr hash-key` prints the hash). With keys
+    /// set, every route but /healthz, /readyz and the docs needs one. Never printed.
+    #[arg(long, env = "HPR_API_KEYS", value_delimiter = ',', hide_env_values = true)]
+    #[serde(skip)]
+    pub api_keys: Vec<String>,
+    /// A file of API keys, one `name sha256hex` a line (# comments).
+    #[arg(long, env = "HPR_API_KEYS_FILE")]
+    pub api_keys_file: Option<std::path::PathBuf>,
+    /// Requests a second each key may make, sustained.
+    #[arg(long, env = "HPR_KEY_RATE_PER_S", default_value_t = 20.0)]
+    pub key_rate_per_s: f64,
+    /// Requests each key may make in a burst.
+    #[arg(long, env = "HPR_KEY_BURST", default_value_t = 40.0)]
+    pub key_burst: f64,
+    /// Streams (flights and sweeps) each key may have open at once: no key can take every slot.
+    #[arg(long, env = "HPR_KEY_STREAMS", default_value_t = 4)]
+    pub key_streams: u64,
+    /// Derivative evaluations each key may use a period (about 20 s of a core a billion).
+    #[arg(long, env = "HPR_KEY_QUOTA_EVALUATIONS", default_value_t = 100_000_000_000)]
+    pub key_quota_evaluations: u64,
+    /// Response bytes each key may receive a period.
+    #[arg(long, env = "HPR_KEY_QUOTA_BYTES", default_value_t = 10 << 30)]
+    pub key_quota_bytes: u64,
+    /// The quotas' period, s.
+    #[arg(long, env = "HPR_KEY_QUOTA_PERIOD_S", default_value_t = 3600.0)]
+    pub key_quota_period_s: f64,
 }
 
 impl Default for Settings {
@@ -164,6 +191,14 @@ impl Default for Settings {
             max_sweep_evaluations: 2_000_000_000,
             wedged_s: 60.0,
             metrics_addr: None,
+            api_keys: Vec::new(),
+            api_keys_file: None,
+            key_rate_per_s: 20.0,
+            key_burst: 40.0,
+            key_streams: 4,
+            key_quota_evaluations: 100_000_000_000,
+            key_quota_bytes: 10 << 30,
+            key_quota_period_s: 3600.0,
         }
     }
 }
@@ -226,7 +261,35 @@ impl Settings {
         if self.metrics_addr == Some(self.addr) {
             return Err("HPR_METRICS_ADDR: must differ from HPR_ADDR".into());
         }
+        if !(self.key_rate_per_s.is_finite() && self.key_rate_per_s > 0.0) {
+            return Err(format!("HPR_KEY_RATE_PER_S = {}: must be a positive number", self.key_rate_per_s));
+        }
+        if !(self.key_burst.is_finite() && self.key_burst >= 1.0) {
+            return Err(format!("HPR_KEY_BURST = {}: must be at least 1", self.key_burst));
+        }
+        count_in("HPR_KEY_STREAMS", self.key_streams, 1, 1 << 20)?;
+        count_in("HPR_KEY_QUOTA_EVALUATIONS", self.key_quota_evaluations, 1, u64::MAX)?;
+        count_in("HPR_KEY_QUOTA_BYTES", self.key_quota_bytes, 1, u64::MAX)?;
+        seconds_in("HPR_KEY_QUOTA_PERIOD_S", self.key_quota_period_s, 0.0, 366.0 * 86_400.0)?;
+        self.keys()?;
         Ok(())
+    }
+
+    /// The API keys from `HPR_API_KEYS` and `HPR_API_KEYS_FILE` (None: no keys, no checks).
+    pub fn keys(&self) -> Result<Option<auth::Keys>, String> {
+        let text = match &self.api_keys_file {
+            Some(p) => Some(std::fs::read_to_string(p).map_err(|e| format!("HPR_API_KEYS_FILE {}: {e}", p.display()))?),
+            None => None,
+        };
+        let limits = auth::KeyLimits {
+            rate_per_s: self.key_rate_per_s,
+            burst: self.key_burst,
+            streams: self.key_streams,
+            quota_evaluations: self.key_quota_evaluations,
+            quota_bytes: self.key_quota_bytes,
+            period: Duration::from_secs_f64(self.key_quota_period_s),
+        };
+        auth::Keys::parse(&self.api_keys, text.as_deref(), limits)
     }
 
     /// The settings as one JSON object, for the start-up line.
@@ -237,7 +300,7 @@ impl Settings {
     /// What an operator should know at start: an unprotected public address.
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
-        if !self.addr.ip().is_loopback() {
+        if !self.addr.ip().is_loopback() && self.api_keys.is_empty() && self.api_keys_file.is_none() {
             w.push(format!(
                 "listening on {} with no API keys: anyone who reaches this address can run flights and sweeps",
                 self.addr
@@ -266,6 +329,8 @@ pub struct Inner {
     /// Counters.
     pub metrics: Arc<Metrics>,
     pool: rayon::ThreadPool,
+    /// The API keys, when any are configured.
+    pub keys: Option<auth::Keys>,
 }
 
 /// The handlers' state: one cloneable handle.
@@ -293,7 +358,9 @@ impl AppState {
             })
             .build()
             .map_err(std::io::Error::other)?;
+        let keys = settings.keys().map_err(std::io::Error::other)?;
         Ok(Self(Arc::new(Inner {
+            keys,
             flights: Arc::new(Semaphore::new(settings.max_flights)),
             sweeps: Arc::new(Semaphore::new(settings.max_sweeps)),
             shutdown: CancellationToken::new(),
@@ -318,7 +385,7 @@ impl AppState {
         self.0.metrics.pool_busy.load(Relaxed)
     }
 
-    fn reject(&self, e: ApiError) -> ApiError {
+    pub(crate) fn reject(&self, e: ApiError) -> ApiError {
         self.0.metrics.rejected(e.code());
         // The reason was cut and escaped when the error was made.
         tracing::info!(code = e.code().name(), status = e.status.as_u16(), reason = %e.body.error.reason, "request refused");
@@ -396,7 +463,7 @@ fn layered(router: Router, settings: &Settings) -> Router {
     let trace = TraceLayer::new_for_http()
         .make_span_with(|r: &Request<Body>| {
             let id = r.headers().get("x-request-id").and_then(|v| v.to_str().ok()).unwrap_or("-");
-            tracing::info_span!("request", method = %r.method(), path = %clip(r.uri().path(), 100), request_id = %id)
+            tracing::info_span!("request", method = %r.method(), path = %clip(r.uri().path(), 100), request_id = %id, key = tracing::field::Empty)
         })
         // One line a response at info, with its status and the time to its head (a stream's body
         // goes on after it). A 503 or 429 is load shedding, not a failure: `reject` logs it.
@@ -425,18 +492,24 @@ fn method_not_allowed() -> ApiError {
 /// The router with every route and layer. No compression layer: it would buffer the NDJSON
 /// streams. `/metrics` is here unless `HPR_METRICS_ADDR` gives it a listener of its own.
 pub fn app(state: AppState) -> Router {
-    let mut api = Router::new()
+    // With keys configured, these need one (and count against its rate); the probes and the
+    // docs do not.
+    let mut keyed = Router::new()
         .route("/flights", post(post_flight))
         .route("/sweeps", post(post_sweep))
         .route("/aerodynamics", post(post_aerodynamics))
         .route("/examples", get(get_examples))
-        .route("/examples/{name}", get(get_example))
-        .route("/healthz", get(healthz))
-        .route("/readyz", get(readyz));
+        .route("/examples/{name}", get(get_example));
     if state.0.settings.metrics_addr.is_none() {
-        api = api.route("/metrics", get(get_metrics));
+        keyed = keyed.route("/metrics", get(get_metrics));
     }
-    let api = api.method_not_allowed_fallback(|| async { method_not_allowed() }).with_state(state.clone());
+    let keyed = keyed.route_layer(axum::middleware::from_fn_with_state(state.clone(), auth::require_key));
+    let api = Router::new()
+        .route("/healthz", get(healthz))
+        .route("/readyz", get(readyz))
+        .merge(keyed)
+        .method_not_allowed_fallback(|| async { method_not_allowed() })
+        .with_state(state.clone());
     let docs: Router =
         utoipa_swagger_ui::SwaggerUi::new("/docs").external_url_unchecked("/openapi.json", openapi::spec()).into();
     let mut router = api.merge(docs);
@@ -537,9 +610,28 @@ async fn read_body(state: &AppState, headers: &HeaderMap, body: Body) -> Result<
     }
 }
 
-fn slot(state: &AppState, sem: &Arc<Semaphore>, what: &str) -> Result<OwnedSemaphorePermit, ApiError> {
+fn slot(
+    state: &AppState,
+    sem: &Arc<Semaphore>,
+    what: &str,
+    key: Option<&auth::StreamGuard>,
+) -> Result<OwnedSemaphorePermit, ApiError> {
     if state.0.shutdown.is_cancelled() {
         return Err(ApiError::shutting_down());
+    }
+    // Fair slots between keys: the last free slot of a kind goes only to a key that holds none
+    // of that kind, so that one busy key cannot lock the others out.
+    let several_keys = state.0.keys.as_ref().is_some_and(|k| k.len() > 1);
+    if let Some(g) = key.filter(|g| several_keys && g.others_held() > 0) {
+        if sem.available_permits() <= 1 {
+            let mut e = ApiError::busy(what, state.0.settings.retry_after_s);
+            e.body.error.reason = format!(
+                "key {}: the last free {what} slot is kept for a key that holds none; retry after {} s",
+                g.key().name,
+                state.0.settings.retry_after_s
+            );
+            return Err(e);
+        }
     }
     sem.clone().try_acquire_owned().map_err(|_| ApiError::busy(what, state.0.settings.retry_after_s))
 }
@@ -599,33 +691,48 @@ async fn spawn_job(
         (status = 413, description = "Body too large", body = error::ErrorBody),
         (status = 415, description = "The body is not declared as JSON", body = error::ErrorBody),
         (status = 422, description = "A value is wrong; `path` names it", body = error::ErrorBody),
+        (status = 401, description = "An API key is required (when the server has keys)", body = error::ErrorBody),
+        (status = 429, description = "The key's rate, streams or quota are used up (see Retry-After)", body = error::ErrorBody),
         (status = 503, description = "Every flight slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
     )
 )]
 pub async fn post_aerodynamics(
     State(state): State<AppState>,
+    key: Option<axum::Extension<Arc<auth::Key>>>,
     headers: HeaderMap,
     body: Body,
 ) -> Result<Response, ApiError> {
-    aero_table(&state, &headers, body).await.map_err(|e| state.reject(e))
+    aero_table(&state, key.map(|k| k.0), &headers, body).await.map_err(|e| state.reject(e))
 }
 
 /// Checks and tabulates on a thread of its own (a flight slot: building the computed model is
 /// a flight's set-up), answering with the whole table at once (it is small and quick).
-async fn aero_table(state: &AppState, headers: &HeaderMap, body: Body) -> Result<Response, ApiError> {
+async fn aero_table(
+    state: &AppState,
+    key: Option<Arc<auth::Key>>,
+    headers: &HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
     let body = read_body(state, headers, body).await?;
     let req: crate::aero::AeroRequest = parse_body(&body)?;
-    let permit = slot(state, &state.0.flights, "flight")?;
+    let key_stream = key.map(|k| k.open_stream(auth::SlotKind::Flight)).transpose()?;
+    let permit = slot(state, &state.0.flights, "flight", key_stream.as_ref())?;
+    let charged = key_stream.as_ref().map(|g| g.key().clone());
     let (tx, rx) = oneshot::channel();
     std::thread::Builder::new()
         .name("aero".into())
         .spawn(move || {
-            let _permit = permit;
+            let _held = (permit, key_stream);
             let _ = tx.send(contain(|| req.check().map(|t| t.ndjson())));
         })
         .map_err(|_| ApiError::busy("flight", state.0.settings.retry_after_s))?;
     match rx.await {
-        Ok(Ok(Ok(text))) => Ok(([(header::CONTENT_TYPE, "application/x-ndjson")], text).into_response()),
+        Ok(Ok(Ok(text))) => {
+            if let Some(k) = charged {
+                k.charge_bytes(text.len() as u64);
+            }
+            Ok(([(header::CONTENT_TYPE, "application/x-ndjson")], text).into_response())
+        }
         Ok(Ok(Err(e))) => Err(e.into()),
         Ok(Err(panic)) => {
             state.0.metrics.panicked();
@@ -653,18 +760,31 @@ async fn aero_table(state: &AppState, headers: &HeaderMap, body: Body) -> Result
         (status = 413, description = "Body too large", body = error::ErrorBody),
         (status = 415, description = "The body is not declared as JSON", body = error::ErrorBody),
         (status = 422, description = "A value is wrong; `path` names it", body = error::ErrorBody),
+        (status = 401, description = "An API key is required (when the server has keys)", body = error::ErrorBody),
+        (status = 429, description = "The key's rate, streams or quota are used up (see Retry-After)", body = error::ErrorBody),
         (status = 503, description = "Every flight slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
     )
 )]
-pub async fn post_flight(State(state): State<AppState>, headers: HeaderMap, body: Body) -> Result<Response, ApiError> {
-    start_flight(&state, &headers, body).await.map_err(|e| state.reject(e))
+pub async fn post_flight(
+    State(state): State<AppState>,
+    key: Option<axum::Extension<Arc<auth::Key>>>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
+    start_flight(&state, key.map(|k| k.0), &headers, body).await.map_err(|e| state.reject(e))
 }
 
-async fn start_flight(state: &AppState, headers: &HeaderMap, body: Body) -> Result<Response, ApiError> {
+async fn start_flight(
+    state: &AppState,
+    key: Option<Arc<auth::Key>>,
+    headers: &HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
     let body = read_body(state, headers, body).await?;
     let req: FlightRequest = parse_body(&body)?;
     let format = req.output.format;
-    let permit = slot(state, &state.0.flights, "flight")?;
+    let key_stream = key.map(|k| k.open_stream(auth::SlotKind::Flight)).transpose()?;
+    let permit = slot(state, &state.0.flights, "flight", key_stream.as_ref())?;
     let (lines, rx) = open_stream(state, state.0.settings.flight_deadline_s, "HPR_FLIGHT_DEADLINE_S");
     let inner = state.0.clone();
     let job = move |reply: oneshot::Sender<Result<(), ApiError>>| {
@@ -702,9 +822,17 @@ async fn start_flight(state: &AppState, headers: &HeaderMap, body: Body) -> Resu
         let result = contain(|| {
             let mut writer = checked.format.flight_writer(checked.context());
             stream::fly(&checked.sim, checked.rows_every_s, checked.max_rows, &mut *writer, &|| stop.check(), |chunk| {
-                lines.send(Bytes::from(chunk))
+                let n = chunk.len() as u64;
+                lines.send(Bytes::from(chunk)).inspect(|_| {
+                    if let Some(g) = &key_stream {
+                        g.key().charge_bytes(n);
+                    }
+                })
             })
         });
+        if let (Ok(Ok(s)), Some(g)) = (&result, &key_stream) {
+            g.key().charge_evaluations(s.evaluations);
+        }
         let reason = stop.get().filter(|r| *r != StopReason::Finished);
         // The writer ended the stream (its summary, or its error with the stop's reason).
         let last = match &result {
@@ -804,18 +932,31 @@ fn sweep_cost(plan: &SweepPlan, stop: &Stop, budget: u64) -> Result<u64, ApiErro
         (status = 413, description = "Body too large", body = error::ErrorBody),
         (status = 415, description = "The body is not declared as JSON", body = error::ErrorBody),
         (status = 422, description = "A value is wrong (`invalid_value`), or the sweep is over the server's budget (`over_budget`); `path` names it", body = error::ErrorBody),
+        (status = 401, description = "An API key is required (when the server has keys)", body = error::ErrorBody),
+        (status = 429, description = "The key's rate, streams or quota are used up (see Retry-After)", body = error::ErrorBody),
         (status = 503, description = "Every sweep slot is taken (see Retry-After), or shutting down", body = error::ErrorBody),
     )
 )]
-pub async fn post_sweep(State(state): State<AppState>, headers: HeaderMap, body: Body) -> Result<Response, ApiError> {
-    start_sweep(&state, &headers, body).await.map_err(|e| state.reject(e))
+pub async fn post_sweep(
+    State(state): State<AppState>,
+    key: Option<axum::Extension<Arc<auth::Key>>>,
+    headers: HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
+    start_sweep(&state, key.map(|k| k.0), &headers, body).await.map_err(|e| state.reject(e))
 }
 
-async fn start_sweep(state: &AppState, headers: &HeaderMap, body: Body) -> Result<Response, ApiError> {
+async fn start_sweep(
+    state: &AppState,
+    key: Option<Arc<auth::Key>>,
+    headers: &HeaderMap,
+    body: Body,
+) -> Result<Response, ApiError> {
     let body = read_body(state, headers, body).await?;
     let req: SweepRequest = parse_body(&body)?;
     let format = req.output.format;
-    let permit = slot(state, &state.0.sweeps, "sweep")?;
+    let key_stream = key.map(|k| k.open_stream(auth::SlotKind::Sweep)).transpose()?;
+    let permit = slot(state, &state.0.sweeps, "sweep", key_stream.as_ref())?;
     let (lines, rx) = open_stream(state, state.0.settings.sweep_deadline_s, "HPR_SWEEP_DEADLINE_S");
     let inner = state.0.clone();
     // The sweep's coordinator waits on the channel, so it has a thread of its own: a slow
@@ -828,6 +969,9 @@ async fn start_sweep(state: &AppState, headers: &HeaderMap, body: Body) -> Resul
         let checked = contain(|| {
             let plan = req.check(&settings.sweep_limits()).map_err(ApiError::from)?;
             let cost = sweep_cost(&plan, lines.stop(), settings.max_sweep_evaluations)?;
+            if let Some(g) = &key_stream {
+                g.key().reserve(cost)?;
+            }
             Ok::<_, ApiError>((plan, cost))
         });
         m.checked(t0.elapsed());
@@ -856,7 +1000,12 @@ async fn start_sweep(state: &AppState, headers: &HeaderMap, body: Body) -> Resul
         let result = contain(|| {
             let mut writer = plan.writer();
             run_sweep(&plan, &inner.pool, settings.sweep_batch, &cancel, &Hooks(m), &mut *writer, |chunk, _| {
-                lines.send(Bytes::from(chunk))
+                let n = chunk.len() as u64;
+                lines.send(Bytes::from(chunk)).inspect(|_| {
+                    if let Some(g) = &key_stream {
+                        g.key().charge_bytes(n);
+                    }
+                })
             })
         });
         let reason = stop.get().filter(|r| *r != StopReason::Finished);
