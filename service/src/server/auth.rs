@@ -1,6 +1,6 @@
 //! Optional API keys, and what each key may use: a request rate, concurrent streams, and a
 //! quota per period of derivative evaluations and of bytes sent, and a fair share of the slots
-//! (decision 0030).
+//! (decision 0033).
 //!
 //! The server keeps only the SHA-256 of each key (`hpr hash-key` prints it), as `name:hex` in
 //! `HPR_API_KEYS` or one `name hex` a line in `HPR_API_KEYS_FILE`. A client sends its key as
