@@ -11,6 +11,7 @@ Scenarios (--scenario, several allowed; default all):
   sweeps            concurrent 1,000-run sweeps, more than the sweep slots: the extra get 503
   slow_readers      clients that read a row stream slowly, beside normal flights
   disconnects       clients that leave midway through sweeps and flights, then normal requests
+  single            one client, summary-only flights one after another: the baseline for `mix`
   mix               sweeps running the whole time, single flights beside them (their latency)
   saturation        ever more concurrent flights, up to past the slots: 503 with Retry-After
 
@@ -204,6 +205,11 @@ def scenario(name, addr, pid, timeout, quiet):
         for _ in range(10):
             s, d, e, _ = post(addr, "/flights", FLIGHT, timeout)
             t.add(s, e, len(d), check_body(d, quiet["flight"], "summary") if s == 200 else None)
+    elif name == "single":
+        for _ in range(100):
+            s, d, e, _ = post(addr, "/flights", FLIGHT, timeout)
+            t.add(s, e, len(d), check_body(d, quiet["flight"], "summary") if s == 200 else None)
+            time.sleep(0.02)
     elif name == "mix":
         stop = threading.Event()
         sweep_results = []
@@ -262,8 +268,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--threads", type=int, default=0, help="HPR_WORKER_THREADS")
     a = ap.parse_args()
-    names = a.scenario or ["summary_flights", "rows_flights", "sweeps", "slow_readers", "disconnects", "mix",
-                           "saturation"]
+    names = a.scenario or ["summary_flights", "rows_flights", "sweeps", "slow_readers", "disconnects", "single",
+                           "mix", "saturation"]
     for name in names:
         env = dict(os.environ, RUST_LOG="warn", HPR_SEND_TIMEOUT_S="5")
         p = subprocess.Popen([a.binary, "serve", "--addr", "127.0.0.1:0", "--worker-threads", str(a.threads)],
