@@ -1,5 +1,6 @@
 # hpr serve: the FROM-scratch image of deploy/Containerfile. Resources from loadtest/README.md:
-# a sweep's server peak RSS is about 11 MiB (docs/perf.md), the mixed load's below 64 MiB; a pod
+# every scenario's peak RSS was 16-20 MiB (the 8 flight slots full, 2 sweeps, slow readers), so
+# 64 MiB requested leaves three times that and the limit room for the rows' buffers; a pod
 # does its CPU work on all the cores it is given (HPR_WORKER_THREADS=0: one per core).
 apiVersion: apps/v1
 kind: Deployment

@@ -641,7 +641,7 @@ async fn regress_issue_11_exposure_rate_streams_and_quota() {
     assert_eq!(request(addr, "GET", "/examples", other, "").await.0, 200);
     // One stream at a time for `other`: hold one open and ask for another.
     let mut held = TcpStream::connect(addr).await.unwrap();
-    let body = slow_flight().to_string();
+    let body = slower_flight().to_string();
     let req = format!(
         "POST /flights HTTP/1.1\r\nHost: x\r\n{other}Content-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
         body.len()
@@ -654,7 +654,7 @@ async fn regress_issue_11_exposure_rate_streams_and_quota() {
         "POST",
         "/flights",
         &format!("{other}Content-Type: application/json\r\n"),
-        &slow_flight().to_string(),
+        &slower_flight().to_string(),
     )
     .await;
     assert_eq!(code, 429, "{body}");
@@ -713,6 +713,8 @@ async fn regress_issue_11_exposure_readyz_when_wedged() {
     assert!(body.contains("HPR_WEDGED_S"), "{body}");
     let (code, _, _) = flight.await.unwrap();
     assert_eq!(code, 200);
+    // The flight's thread marks its job finished just after its last byte went out.
+    eventually("the job finished", WAIT, || state.0.metrics.render().contains("hpr_jobs_pending 0")).await;
     assert_eq!(request(addr, "GET", "/readyz", "", "").await.0, 200);
 }
 

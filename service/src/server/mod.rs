@@ -151,8 +151,9 @@ pub struct Settings {
     /// Streams (flights and sweeps) each key may have open at once: no key can take every slot.
     #[arg(long, env = "HPR_KEY_STREAMS", default_value_t = 4)]
     pub key_streams: u64,
-    /// Derivative evaluations each key may use a period (about 20 s of a core a billion).
-    #[arg(long, env = "HPR_KEY_QUOTA_EVALUATIONS", default_value_t = 100_000_000_000)]
+    /// Derivative evaluations each key may use a period (the default is about an hour of a core:
+    /// 0.45 µs an evaluation, measured on hpr54-j's sweep runs).
+    #[arg(long, env = "HPR_KEY_QUOTA_EVALUATIONS", default_value_t = 8_000_000_000)]
     pub key_quota_evaluations: u64,
     /// Response bytes each key may receive a period.
     #[arg(long, env = "HPR_KEY_QUOTA_BYTES", default_value_t = 10 << 30)]
@@ -196,7 +197,7 @@ impl Default for Settings {
             key_rate_per_s: 20.0,
             key_burst: 40.0,
             key_streams: 4,
-            key_quota_evaluations: 100_000_000_000,
+            key_quota_evaluations: 8_000_000_000,
             key_quota_bytes: 10 << 30,
             key_quota_period_s: 3600.0,
         }
