@@ -3374,6 +3374,16 @@ components:
         required:
         - from
         type: object
+  securitySchemes:
+    api_key:
+      description: The same key in its own header.
+      in: header
+      name: x-api-key
+      type: apiKey
+    bearer:
+      description: An API key, when the server has HPR_API_KEYS or HPR_API_KEYS_FILE.
+      scheme: bearer
+      type: http
 info:
   description: 'Six-degree-of-freedom flight simulation of high-power rockets: single flights and Monte Carlo sweeps, streamed as NDJSON. Every error response has the body `ErrorBody`.'
   license:
@@ -3584,6 +3594,8 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Health'
+      security:
+      - {}
       summary: The process is up.
       tags:
       - health
@@ -3613,6 +3625,8 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ErrorBody'
+      security:
+      - {}
       summary: |-
         The server takes new work: 503 once it is shutting down, or while its workers are wedged
         (jobs waiting and none finished for `HPR_WEDGED_S`).
@@ -3710,3 +3724,7 @@ paths:
       summary: Flies a Monte Carlo sweep and streams one line per run, progress, and the aggregate.
       tags:
       - sweeps
+security:
+- {}
+- bearer: []
+- api_key: []

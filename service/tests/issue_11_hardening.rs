@@ -591,6 +591,12 @@ async fn regress_issue_11_exposure_keys_required() {
     }
     assert_eq!(request(addr, "GET", "/healthz", "", "").await.0, 200);
     assert_eq!(request(addr, "GET", "/readyz", "", "").await.0, 200);
+    // The document is open and declares both headers, so that /docs "Authorize" can send a key.
+    let (code, _, doc) = request(addr, "GET", "/openapi.json", "", "").await;
+    assert_eq!(code, 200);
+    let doc: Value = serde_json::from_str(&doc).unwrap();
+    assert_eq!(doc["components"]["securitySchemes"]["api_key"]["name"], "x-api-key");
+    assert_eq!(doc["components"]["securitySchemes"]["bearer"]["scheme"], "bearer");
     let (code, head, _) = request(addr, "GET", "/docs/", "", "").await;
     assert_eq!(code, 200);
     let h = head.to_ascii_lowercase();

@@ -161,6 +161,17 @@ fn contract(doc: utoipa::openapi::OpenApi) -> serde_json::Value {
     for (path, example) in [("/flights", flight), ("/sweeps", sweep)] {
         v["paths"][path]["post"]["requestBody"]["content"]["application/json"]["example"] = example;
     }
+    // The optional API keys (decision 0033): either header, and none when the server has no
+    // keys (the empty requirement), so that `/docs` "Authorize" can send one. The probes and
+    // the docs never need one.
+    v["components"]["securitySchemes"] = serde_json::json!({
+        "bearer": {"type": "http", "scheme": "bearer", "description": "An API key, when the server has HPR_API_KEYS or HPR_API_KEYS_FILE."},
+        "api_key": {"type": "apiKey", "in": "header", "name": "x-api-key", "description": "The same key in its own header."},
+    });
+    v["security"] = serde_json::json!([{}, {"bearer": []}, {"api_key": []}]);
+    for path in ["/healthz", "/readyz"] {
+        v["paths"][path]["get"]["security"] = serde_json::json!([{}]);
+    }
     v
 }
 
