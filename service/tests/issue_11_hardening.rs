@@ -602,6 +602,13 @@ async fn regress_issue_11_exposure_keys_required() {
     let h = head.to_ascii_lowercase();
     assert!(h.contains("x-content-type-options: nosniff"), "{head}");
     assert!(h.contains("content-security-policy: default-src 'self'") && h.contains("x-frame-options: deny"), "{head}");
+    // The web client's page is not framed either.
+    let (addr_web, _) = start(Settings { web_client: true, ..small() }).await;
+    let (code, head, _) = request(addr_web, "GET", "/", "", "").await;
+    assert_eq!(code, 200);
+    let h = head.to_ascii_lowercase();
+    assert!(h.contains("content-security-policy: frame-ancestors 'none'"), "{head}");
+    assert!(h.contains("x-frame-options: deny") && h.contains("x-content-type-options: nosniff"), "{head}");
     // The same keys from a file of hashes (HPR_API_KEYS_FILE), its hash printed by `hpr hash-key`.
     let mut hk = std::process::Command::new(env!("CARGO_BIN_EXE_hpr"))
         .arg("hash-key")
