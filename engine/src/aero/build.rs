@@ -69,6 +69,43 @@ pub fn mach_grid() -> Vec<f64> {
     g
 }
 
+/// The inputs the computed model reads, written out exactly: the options and each shape at its
+/// index (the surfaces' names carry it), point masses left out. `{:?}` prints every f64 as its
+/// shortest round-trip form (−0.0 included), so equal keys mean the same bits in.
+fn shape_key(components: &[Placed], opts: &BuildOptions) -> String {
+    use core::fmt::Write;
+    let mut key = format!("{opts:?}");
+    for (i, p) in components.iter().enumerate() {
+        if !matches!(p.component, Component::PointMass(_)) {
+            let _ = write!(key, "|{i}:{p:?}");
+        }
+    }
+    key
+}
+
+/// Each thread's last computed drag and lift with its key. A sweep rebuilds the same airframe
+/// for every run with only masses, motor, wind or launch perturbed, and the buildup's sampling
+/// on the Mach grid was a quarter of such a run (docs/perf.md); the model is a pure function of
+/// the key, so a hit gives the same bits as a build. One entry a thread bounds the memory.
+type Memo<T> = std::cell::RefCell<Option<(String, T)>>;
+thread_local! {
+    static DRAG_MEMO: Memo<DragBuildup> = const { std::cell::RefCell::new(None) };
+    static LIFT_MEMO: Memo<Lift> = const { std::cell::RefCell::new(None) };
+}
+
+fn memoized<T: Clone>(memo: &'static std::thread::LocalKey<Memo<T>>, key: String, build: impl FnOnce() -> T) -> T {
+    memo.with(|m| {
+        if let Some((k, v)) = &*m.borrow() {
+            if *k == key {
+                return v.clone();
+            }
+        }
+        let v = build();
+        *m.borrow_mut() = Some((key, v.clone()));
+        v
+    })
+}
+
 /// The model of a list of components: computed drag, normal force and roll.
 pub fn computed(components: &[Placed], opts: &BuildOptions) -> Aerodynamics {
     Aerodynamics {
@@ -116,8 +153,13 @@ fn parallel_fins(components: &[Placed], i: usize) -> u32 {
         .sum()
 }
 
-/// The normal force and roll of the components, sampled on [`mach_grid`].
+/// The normal force and roll of the components, sampled on [`mach_grid`] (the thread's last
+/// one when the shapes and options are the same).
 pub fn computed_lift(components: &[Placed], opts: &BuildOptions) -> Lift {
+    memoized(&LIFT_MEMO, shape_key(components, opts), || lift_of(components, opts))
+}
+
+fn lift_of(components: &[Placed], opts: &BuildOptions) -> Lift {
     let a_ref = opts.area();
     let d_ref = opts.reference_diameter_m;
     let k = opts.normal_force_factor;
@@ -240,8 +282,13 @@ pub struct DragBuildup {
 }
 
 impl DragBuildup {
-    /// The buildup of the components.
+    /// The buildup of the components (the thread's last one when the shapes and options are
+    /// the same).
     pub fn new(components: &[Placed], opts: &BuildOptions) -> Self {
+        memoized(&DRAG_MEMO, shape_key(components, opts), || Self::build(components, opts))
+    }
+
+    fn build(components: &[Placed], opts: &BuildOptions) -> Self {
         let a_ref = opts.area();
         let chain = body_chain(components);
         // The aerodynamic length: from the foremost to the aftmost aerodynamic part.
@@ -487,4 +534,69 @@ fn rail_button_cd(b: &crate::rocket::RailButton, x_m: f64, mach: f64) -> f64 {
     let delta = 0.37 * x_m.max(1e-3) / re_x.powf(0.2);
     let local = if h > delta { (h - 0.5 * delta) / h * mach } else { 0.5 * h / delta * mach };
     cylinder_crossflow_cd(local) * (local / mach).powi(2) * area
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rocket::{BodyTube, FinSet, NoseCone, NoseShape, PartMass, PointMass, Surface};
+
+    fn mass(kg: f64) -> PartMass {
+        PartMass::Given { mass_kg: kg, cg_from_fore_m: None }
+    }
+
+    /// A nose, a tube, a point mass of `payload_kg` and four fins of `span_m`.
+    fn rocket(span_m: f64, payload_kg: f64) -> Vec<Placed> {
+        let r = 0.05;
+        let fins = FinSet::trapezoidal(4, 0.2, 0.1, span_m, 0.1, 0.004, 0.0, r, None, mass(0.1));
+        let surface = Surface::default();
+        vec![
+            Placed {
+                station_m: 0.0,
+                component: Component::NoseCone(NoseCone {
+                    shape: NoseShape::Ogive,
+                    length_m: 0.4,
+                    base_radius_m: r,
+                    surface,
+                    mass: mass(0.3),
+                }),
+            },
+            Placed {
+                station_m: 0.4,
+                component: Component::BodyTube(BodyTube { length_m: 1.6, radius_m: r, surface, mass: mass(1.0) }),
+            },
+            Placed { station_m: 0.9, component: Component::PointMass(PointMass { mass_kg: payload_kg }) },
+            Placed { station_m: 1.8, component: Component::FinSet(fins) },
+        ]
+    }
+
+    /// The thread's memo hands back a model only for the same shapes: after another rocket's
+    /// build, the first rocket's drag and lift are a fresh build's to the bit (their `{:?}`,
+    /// every f64 in shortest round-trip form), and a different point mass (the sweep's payload
+    /// perturbation) leaves them as they are, since nothing aerodynamic reads it.
+    #[test]
+    fn regress_memoized_build_is_the_fresh_build() {
+        let opts = BuildOptions::new(0.1);
+        let (a, b) = (rocket(0.1, 1.0), rocket(0.12, 1.0));
+        let fresh = (format!("{:?}", DragBuildup::build(&a, &opts)), format!("{:?}", lift_of(&a, &opts)));
+        for c in [&a, &b, &a, &rocket(0.1, 1.7)] {
+            let got = (format!("{:?}", DragBuildup::new(c, &opts)), format!("{:?}", computed_lift(c, &opts)));
+            let want = (format!("{:?}", DragBuildup::build(c, &opts)), format!("{:?}", lift_of(c, &opts)));
+            assert_eq!(got, want);
+            assert_eq!(got == fresh, c[3] == a[3], "the fins decide, the point mass does not");
+        }
+        let other = BuildOptions { drag_factor: 1.1, ..opts };
+        assert_ne!(DragBuildup::new(&a, &other), DragBuildup::build(&a, &opts));
+    }
+
+    /// The key tells a signed zero from zero (`==` does not), so a memo hit never changes a bit.
+    #[test]
+    fn regress_shape_key_is_exact() {
+        let opts = BuildOptions::new(0.1);
+        let (a, mut b) = (rocket(0.1, 1.0), rocket(0.1, 1.0));
+        b[0].station_m = -0.0;
+        assert_eq!(a, b);
+        assert_ne!(shape_key(&a, &opts), shape_key(&b, &opts));
+        assert_eq!(shape_key(&a, &opts), shape_key(&rocket(0.1, 2.0), &opts));
+    }
 }
