@@ -59,10 +59,16 @@ def binaries(args):
 
 
 def variants(inputs):
+    """The case's name and variants: every `<drag>_<environment>` of its inputs that has a results
+    file `<case>_<variant>.json` beside them (a folder of real flights pairs only some), or every
+    pair when none has one."""
     with open(inputs) as f:
         case = json.load(f)
-    return case.get("case") or os.path.basename(inputs)[: -len("_inputs.json")], [
-        f"{d}_{e}" for d in sorted(case.get("drag_variants", {})) for e in case.get("environments", {})]
+    name = case.get("case") or os.path.basename(inputs)[: -len("_inputs.json")]
+    pairs = [f"{d}_{e}" for d in sorted(case.get("drag_variants", {})) for e in case.get("environments", {})]
+    folder = os.path.dirname(inputs)
+    present = [v for v in pairs if os.path.exists(os.path.join(folder, f"{name}_{v}.json"))]
+    return name, present or pairs
 
 
 def time_sweep(hpr, flight, runs, tmp):

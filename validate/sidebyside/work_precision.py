@@ -9,8 +9,10 @@ the example's own drag in still air):
   RK4 steps of 20 to 1 ms, against a 1e-12 Dormand–Prince reference; `hpr sweep --threads 1`
   times each setting as `side_by_side.py` does (the difference of a long and a one-run sweep);
 - RocketPy 1.13.0 (`rocketpy_case.py`): `Flight` at its defaults, timed, against the same
-  flight at rtol = atol = 1e-10, RocketPy's own converged flight (the two codes' models differ
-  by more than their integration errors, so each is measured against itself).
+  flight at rtol = atol = 1e-8, RocketPy's own converged flight (the two codes' models differ
+  by more than their integration errors, so each is measured against itself). RocketPy 1.13.0
+  does not fly at 1e-9 or tighter here: Calisto's flight stops after 7 steps at the pad's height,
+  so a reference that does not leave the pad is reported as an error, not as a distance.
 
 Writes a JSON document and, with --svg, the diagram (log-log, one panel for the apogee and
 one for the landing, a line per case and method). Outside CI: RocketPy's tight reference
@@ -37,7 +39,7 @@ import side_by_side as sbs  # noqa: E402
 TOLERANCES = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
 RK4_STEPS_S = [0.02, 0.01, 0.005, 0.002, 0.001]
 REFERENCE_TOLERANCE = 1e-12
-ROCKETPY_REFERENCE_TOL = 1e-10
+ROCKETPY_REFERENCE_TOL = 1e-8
 
 
 def fly_summary(hpr, flight, tmp):
@@ -96,7 +98,7 @@ def hpr_side(hpr, flight, tmp, budget_s, repeats):
 
 
 def rocketpy_side(py, inputs, variant, repeats):
-    def run(extra):
+    def run(extra, repeats=repeats):
         p = subprocess.run([py, "-W", "ignore", os.path.join(HERE, "rocketpy_case.py"), "--inputs", inputs,
                             "--variant", variant, "--repeats", str(repeats)] + extra, capture_output=True, text=True)
         try:
@@ -105,14 +107,17 @@ def rocketpy_side(py, inputs, variant, repeats):
             return {"error": {"side": "rocketpy", "reason": p.stderr.strip()[-400:]}}
 
     default = run([])
-    tight = run(["--rtol", str(ROCKETPY_REFERENCE_TOL), "--atol", str(ROCKETPY_REFERENCE_TOL)])
+    tight = run(["--rtol", str(ROCKETPY_REFERENCE_TOL), "--atol", str(ROCKETPY_REFERENCE_TOL)], repeats=1)
     if "error" in default or "error" in tight:
         return {"error": default.get("error") or tight.get("error")}
+    if tight["rocketpy_apogee_m_agl"] <= 0.0 or tight["rocketpy_steps"] < 50:
+        return {"error": {"side": "rocketpy", "reason": f"the reference at {ROCKETPY_REFERENCE_TOL:g} did not fly "
+                          f"({tight['rocketpy_steps']} steps, apogee {tight['rocketpy_apogee_m_agl']} m AGL)"}}
     ea = abs(default["rocketpy_apogee_m_agl"] - tight["rocketpy_apogee_m_agl"])
     el = math.hypot(default["rocketpy_impact_x_m"] - tight["rocketpy_impact_x_m"],
                     default["rocketpy_impact_y_m"] - tight["rocketpy_impact_y_m"])
     return dict(apogee_error_m=ea, landing_error_m=el, ms_per_flight=default["rocketpy_ms"],
-                ms_all=default["rocketpy_ms_all"], reference_ms=tight["rocketpy_ms"])
+                ms_all=default["rocketpy_ms_all"], reference_ms=tight["rocketpy_ms"], reference_tolerance=ROCKETPY_REFERENCE_TOL)
 
 
 # --- the diagram --------------------------------------------------------------------------
