@@ -2,11 +2,11 @@
 //! speed and a direction, truncated normals and the rail's tilt through vertical, and the worked
 //! club example of docs/service.md.
 
+mod common;
+
 use std::path::PathBuf;
 
 use hpr_service::examples;
-use hpr_service::request::FlightLimits;
-use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
 use hpr_service::wire::Flight;
 use serde_json::{json, Value};
 
@@ -21,20 +21,7 @@ fn reference(rel: &str) -> PathBuf {
 
 /// Runs a sweep request on two threads; returns its run lines and the aggregate.
 fn sweep(body: Value) -> (Vec<Value>, Value) {
-    let req: SweepRequest = serde_json::from_value(body).unwrap();
-    let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let mut text = Vec::new();
-    let mut writer = plan.writer();
-    run_sweep(&plan, &pool, 32, &|| false, &NoHooks, &mut *writer, |chunk, _| {
-        text.extend_from_slice(&chunk);
-        Ok(())
-    })
-    .unwrap();
-    let lines: Vec<Value> =
-        String::from_utf8(text).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    let runs = lines.iter().filter(|l| l["type"] == "run").cloned().collect();
-    (runs, lines.last().unwrap().clone())
+    common::sweep_lines(body, 32)
 }
 
 /// hpr98-l on a real Cesaroni M1670 `.eng` curve (RocketPy's data folder).

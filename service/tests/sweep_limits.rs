@@ -4,30 +4,18 @@
 //! its closed form; a sweep that lands all inside gives 0 with the interval [0, z²/(n + z²)]; the
 //! 99 % circle against the sorted distances; and a single flight's verdict.
 
+mod common;
+
 use axum::body::{to_bytes, Body};
 use axum::http::{header, Request, StatusCode};
-use hpr_service::request::FlightLimits;
 use hpr_service::server::{app, AppState, Settings};
-use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
 use serde_json::{json, Value};
 use tower::ServiceExt;
 
 const Z: f64 = 1.959_963_984_540_054;
 
 fn sweep(body: Value) -> (Vec<Value>, Value) {
-    let req: SweepRequest = serde_json::from_value(body).unwrap();
-    let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let mut text = Vec::new();
-    let mut writer = plan.writer();
-    run_sweep(&plan, &pool, 32, &|| false, &NoHooks, &mut *writer, |chunk, _| {
-        text.extend_from_slice(&chunk);
-        Ok(())
-    })
-    .unwrap();
-    let lines: Vec<Value> =
-        String::from_utf8(text).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    (lines.iter().filter(|l| l["type"] == "run").cloned().collect(), lines.last().unwrap().clone())
+    common::sweep_lines(body, 32)
 }
 
 fn club(runs: u64) -> Value {

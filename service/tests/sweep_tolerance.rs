@@ -2,9 +2,9 @@
 //! the flight's own when it gives one (decision 0014); the aggregate says which. The looser
 //! default moves each run by far less than the sweep's own statistical error.
 
+mod common;
+
 use hpr_service::examples;
-use hpr_service::request::FlightLimits;
-use hpr_service::sweep::{run_sweep, NoHooks, SweepLimits, SweepRequest};
 use hpr_service::wire::{FLIGHT_TOLERANCE, SWEEP_TOLERANCE};
 use serde_json::{json, Value};
 
@@ -15,20 +15,8 @@ fn dispersion() -> Value {
 
 /// Runs a sweep request on two threads; returns its run lines' summaries and the aggregate.
 fn sweep(body: Value) -> (Vec<Value>, Value) {
-    let req: SweepRequest = serde_json::from_value(body).unwrap();
-    let plan = req.check(&SweepLimits { max_runs: 10_000, flight: FlightLimits::default() }).unwrap();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-    let mut text = Vec::new();
-    let mut writer = plan.writer();
-    run_sweep(&plan, &pool, 16, &|| false, &NoHooks, &mut *writer, |chunk, _| {
-        text.extend_from_slice(&chunk);
-        Ok(())
-    })
-    .unwrap();
-    let text = String::from_utf8(text).unwrap();
-    let lines: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    let runs = lines.iter().filter(|l| l["type"] == "run").map(|l| l["summary"].clone()).collect();
-    (runs, lines.last().unwrap().clone())
+    let (runs, aggregate) = common::sweep_lines(body, 16);
+    (runs.into_iter().map(|l| l["summary"].clone()).collect(), aggregate)
 }
 
 /// `hpr fly`'s summary of the example at `tolerance`, as JSON parsed from its text, as the
