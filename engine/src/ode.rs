@@ -244,19 +244,19 @@ const ERR_OLD_MIN: f64 = 1e-4;
 /// step by at least SAFETY = 0.9 (err > 1), so 400 of them span 0.9^400 ≈ 5e-19: more than any
 /// step from a 3600 s interval down to the smallest step, which ends it first; this bound holds
 /// even where that one cannot.
-const MAX_REJECTIONS: u32 = 400;
+pub(crate) const MAX_REJECTIONS: u32 = 400;
 
 /// The smallest step allowed at `t`: 16 units in the last place of max(|t|, 1). A smaller step
 /// would leave t + h equal to t, or nearly so, and stall the integration.
 #[inline]
-fn min_step(t: f64) -> f64 {
+pub(crate) fn min_step(t: f64) -> f64 {
     16.0 * f64::EPSILON * t.abs().max(1.0)
 }
 
 /// A step is stretched to land on the interval's end when it would otherwise stop short of it
 /// by less than this, so that no sliver of an interval is left for a later, tiny step.
 #[inline]
-fn sliver(t: f64) -> f64 {
+pub(crate) fn sliver(t: f64) -> f64 {
     1e-10 * (t.abs() + 1.0)
 }
 

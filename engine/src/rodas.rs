@@ -34,7 +34,7 @@
 //! atol + rtol·max(|y0|, |y1|), the components the point mass does not move counting as zero
 //! error, so that a tolerance means the same in both methods.
 
-use crate::ode::{Step, StepError};
+use crate::ode::{min_step, sliver, Step, StepError, MAX_REJECTIONS};
 
 /// A point mass r″ = a(t, r, v) embedded in a state of `N` components: the position in
 /// components 0–2 and the velocity in 3–5; every other component stays as it is.
@@ -97,23 +97,9 @@ const C65: f64 = -5.714285714285717;
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 6.0;
-/// Rejected trials of one step before it fails (each shrinks the step by at least SAFETY).
-const MAX_REJECTIONS: u32 = 400;
 /// What a Jacobian costs, counted in derivative evaluations: the system's blocks take one
 /// evaluation's Earth and air and a few more of gravity and the air (`sim::descent`).
 const JACOBIAN_EVALUATIONS: u64 = 2;
-
-/// The smallest step allowed at `t` (as `ode`'s).
-#[inline]
-fn min_step(t: f64) -> f64 {
-    16.0 * f64::EPSILON * t.abs().max(1.0)
-}
-
-/// The sliver below which a step is stretched to land on `t_max` (as `ode`'s).
-#[inline]
-fn sliver(t: f64) -> f64 {
-    1e-10 * (t.abs() + 1.0)
-}
 
 /// Carries the step size of the Rosenbrock method from one step to the next.
 #[derive(Clone, Debug)]
