@@ -388,6 +388,11 @@ pub fn resolve_flight(
 
 /// Deserializes a flight document, naming the path of a wrong field under `flight.`.
 pub fn flight_from_value(doc: Value) -> Result<Flight, FieldError> {
+    // A sweep deserializes every run's document: the path tracking doubles that cost, so it
+    // runs only to name the field of a document that failed without it.
+    if let Ok(flight) = Flight::deserialize(&doc) {
+        return Ok(flight);
+    }
     serde_path_to_error::deserialize::<_, Flight>(doc).map_err(|e| {
         let path = e.path().to_string();
         let reason = clip(&plain_reason(&e.into_inner().to_string()), 400);
