@@ -24,6 +24,8 @@
 // `!(x > 0.0)` is used on purpose where a NaN must take the failing branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use core::cell::OnceCell;
+
 /// The integration method and its settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
@@ -78,8 +80,10 @@ pub enum StepError<E> {
 
 /// One accepted step, with what its dense output needs.
 ///
-/// The dense output is stored as the four coefficient vectors of Hairer's form (see the module
-/// documentation) besides `y0`: Δ = y1 − y0, c3, c4 and c5 (zero for RK4).
+/// The dense output is the four coefficient vectors of Hairer's form (see the module
+/// documentation) besides `y0`: Δ = y1 − y0, c3, c4 and c5 (zero for RK4). A DP54 step keeps
+/// the stages they are made from and works them out on its first `eval`: most steps are only
+/// read at their ends, so most never need them.
 #[derive(Clone, Debug)]
 pub struct Step<const N: usize> {
     /// Start time.
@@ -94,6 +98,22 @@ pub struct Step<const N: usize> {
     pub f1: [f64; N],
     /// The step, t1 − t0, s.
     h: f64,
+    // DP54's stages with a weight in its dense output (k7 is `f1`): the stepper writes them
+    // here, so that an accepted step needs no copy of them.
+    k1: [f64; N],
+    k3: [f64; N],
+    k4: [f64; N],
+    k5: [f64; N],
+    k6: [f64; N],
+    /// The dense output's coefficients: set by the steps that build them directly (RK4, the
+    /// cubic Hermite, the constant step), worked out from the stages on a DP54 step's first
+    /// `eval`.
+    dense: OnceCell<Dense<N>>,
+}
+
+/// The coefficient vectors of Hairer's form of a step's dense output (module documentation).
+#[derive(Clone, Debug)]
+struct Dense<const N: usize> {
     /// y1 − y0.
     dy: [f64; N],
     /// h·f0 − Δ.
@@ -104,11 +124,41 @@ pub struct Step<const N: usize> {
     c5: [f64; N],
 }
 
+impl<const N: usize> Dense<N> {
+    /// The cubic Hermite coefficients through (y0, f0) and (y1, f1) over a step of `h`, with no
+    /// quartic term.
+    fn hermite(h: f64, y0: &[f64; N], y1: &[f64; N], f0: &[f64; N], f1: &[f64; N]) -> Self {
+        let z = [0.0; N];
+        let mut d = Self { dy: z, c3: z, c4: z, c5: z };
+        for i in 0..N {
+            let dy = y1[i] - y0[i];
+            let c3 = h * f0[i] - dy;
+            d.dy[i] = dy;
+            d.c3[i] = c3;
+            d.c4[i] = dy - h * f1[i] - c3;
+        }
+        d
+    }
+}
+
 impl<const N: usize> Step<N> {
     /// A step from 0 to 0 that stays at zero: a place for [`Stepper::step_into`] to write to.
     pub fn empty() -> Self {
         let z = [0.0; N];
-        Self { t0: 0.0, t1: 0.0, y0: z, y1: z, f1: z, h: 0.0, dy: z, c3: z, c4: z, c5: z }
+        Self {
+            t0: 0.0,
+            t1: 0.0,
+            y0: z,
+            y1: z,
+            f1: z,
+            h: 0.0,
+            k1: z,
+            k3: z,
+            k4: z,
+            k5: z,
+            k6: z,
+            dense: OnceCell::from(Dense { dy: z, c3: z, c4: z, c5: z }),
+        }
     }
 
     /// A step from `t0` to `t1` over which the state stays `y` and its derivative is zero: the
@@ -128,13 +178,7 @@ impl<const N: usize> Step<N> {
     pub fn hermite(t0: f64, t1: f64, y0: &[f64; N], y1: &[f64; N], f0: &[f64; N], f1: &[f64; N]) -> Self {
         let mut s = Self::empty();
         let h = t1 - t0;
-        for i in 0..N {
-            let dy = y1[i] - y0[i];
-            let c3 = h * f0[i] - dy;
-            s.dy[i] = dy;
-            s.c3[i] = c3;
-            s.c4[i] = dy - h * f1[i] - c3;
-        }
+        s.dense = OnceCell::from(Dense::hermite(h, y0, y1, f0, f1));
         s.t0 = t0;
         s.t1 = t1;
         s.h = h;
@@ -142,6 +186,26 @@ impl<const N: usize> Step<N> {
         s.y1 = *y1;
         s.f1 = *f1;
         s
+    }
+
+    /// The dense output's coefficients, worked out from a DP54 step's stages the first time
+    /// (dopri5.f, DOPRI5/CONTD5).
+    #[inline]
+    fn dense(&self) -> &Dense<N> {
+        self.dense.get_or_init(|| {
+            let h = self.h;
+            let mut d = Dense::hermite(h, &self.y0, &self.y1, &self.k1, &self.f1);
+            for i in 0..N {
+                d.c5[i] = h
+                    * (D1 * self.k1[i]
+                        + D3 * self.k3[i]
+                        + D4 * self.k4[i]
+                        + D5 * self.k5[i]
+                        + D6 * self.k6[i]
+                        + D7 * self.f1[i]);
+            }
+            d
+        })
     }
 
     /// The dense output at `t` in [t0, t1]: DP54's fourth-order continuous extension, or RK4's
@@ -157,9 +221,10 @@ impl<const N: usize> Step<N> {
             return self.y0;
         }
         let theta = (t - self.t0) / self.h;
+        let d = self.dense();
         let mut out = [0.0; N];
         for (i, o) in out.iter_mut().enumerate() {
-            *o = self.poly(i, theta);
+            *o = self.poly(d, i, theta);
         }
         out
     }
@@ -174,14 +239,14 @@ impl<const N: usize> Step<N> {
         if t == self.t0 {
             return self.y0[i];
         }
-        self.poly(i, (t - self.t0) / self.h)
+        self.poly(self.dense(), i, (t - self.t0) / self.h)
     }
 
     /// Hairer's nested form of the continuous extension (HNW 1993, II.6; dopri5.f, CONTD5).
     #[inline(always)]
-    fn poly(&self, i: usize, theta: f64) -> f64 {
+    fn poly(&self, d: &Dense<N>, i: usize, theta: f64) -> f64 {
         let theta1 = 1.0 - theta;
-        self.y0[i] + theta * (self.dy[i] + theta1 * (self.c3[i] + theta * (self.c4[i] + theta1 * self.c5[i])))
+        self.y0[i] + theta * (d.dy[i] + theta1 * (d.c3[i] + theta * (d.c4[i] + theta1 * d.c5[i])))
     }
 }
 
@@ -325,8 +390,9 @@ impl<const N: usize> Stepper<N> {
         Ok(out)
     }
 
-    /// [`Stepper::step`] into `out`, which is overwritten when the step succeeds (the step is
-    /// some 800 bytes: a flight's loop keeps one and saves copying it at every step).
+    /// [`Stepper::step`] into `out`, which is overwritten when the step succeeds and left
+    /// unspecified when it fails (the step is some 1,300 bytes: a flight's loop keeps one and
+    /// saves copying it at every step; DP54 writes its stages there as it goes).
     pub fn step_into<S: System<N>>(
         &mut self,
         sys: &mut S,
@@ -374,10 +440,10 @@ impl<const N: usize> Stepper<N> {
         match self.method {
             Method::Rk4 { .. } => self.rk4(sys, t, y, f0, h, t + h),
             Method::DormandPrince54 { .. } => {
-                let mut k = Stages::new(f0);
-                self.dp54_stages(sys, t, y, h, t + h, &mut k)?;
                 let mut out = Step::empty();
-                k.write_step(t, t + h, h, y, &mut out);
+                out.k1 = *f0;
+                self.dp54_stages(sys, t, y, h, t + h, &mut out)?;
+                out.accept(t, t + h, h, y);
                 Ok(out)
             }
         }
@@ -456,15 +522,7 @@ impl<const N: usize> Stepper<N> {
         let mut f1 = [0.0; N];
         self.call_as::<S, true>(sys, t1, &y1, &mut f1)?;
         // The cubic Hermite interpolant in Hairer's form with no quartic term (module docs).
-        let mut dy = [0.0; N];
-        let mut c3 = [0.0; N];
-        let mut c4 = [0.0; N];
-        for i in 0..N {
-            dy[i] = y1[i] - y[i];
-            c3[i] = h * f0[i] - dy[i];
-            c4[i] = dy[i] - h * f1[i] - c3[i];
-        }
-        Ok(Step { t0: t, t1, y0: *y, y1, f1, h, dy, c3, c4, c5: [0.0; N] })
+        Ok(Step::hermite(t, t1, y, &y1, f0, &f1))
     }
 
     /// Adaptive DP54: trial steps until one passes the error test.
@@ -485,7 +543,8 @@ impl<const N: usize> Stepper<N> {
             Some(h) => h,
             None => self.initial_step(sys, t, y, f0, span, rtol, atol)?,
         };
-        let mut k = Stages::new(f0);
+        // The stages are written into `out` (first-same-as-last: k1 is f0).
+        out.k1 = *f0;
         let mut rejected = false;
         let mut rejections = 0u32;
         let mut last_try = f64::INFINITY;
@@ -503,8 +562,8 @@ impl<const N: usize> Stepper<N> {
             if !landing && !(h_try >= min_step(t)) {
                 return Err(StepError::StepTooSmall { t_s: t });
             }
-            self.dp54_stages(sys, t, y, h_try, t1, &mut k)?;
-            let err = k.error_norm(h_try, y, rtol, atol);
+            self.dp54_stages(sys, t, y, h_try, t1, out)?;
+            let err = out.error_norm(h_try, y, rtol, atol);
             if err <= 1.0 {
                 // Accepted: the PI controller proposes the next step (Hairer and Wanner 1996,
                 // IV.2, eq. 2.43c); err = 0 gives the maximum growth, err^−ALPHA being infinite.
@@ -520,7 +579,7 @@ impl<const N: usize> Stepper<N> {
                 }
                 self.err_old = err.max(ERR_OLD_MIN);
                 self.h_next = Some(h_new);
-                k.write_step(t, t1, h_try, y, out);
+                out.accept(t, t1, h_try, y);
                 return Ok(());
             }
             // Rejected (or a non-finite error, which `err <= 1` also rejects): shrink by the
@@ -535,8 +594,9 @@ impl<const N: usize> Stepper<N> {
         }
     }
 
-    /// The six new stages of a DP54 step of `h` from (t, y) into `k` (its k1 is f0), with the
-    /// fifth-order solution at `t1` = t + h and its derivative k7 (FSAL).
+    /// The six new stages of a DP54 step of `h` from (t, y) into `k` (its k1 is f0, set by the
+    /// caller), with the fifth-order solution at `t1` = t + h in `k.y1` and its derivative k7
+    /// (FSAL) in `k.f1`.
     #[inline]
     fn dp54_stages<S: System<N>>(
         &mut self,
@@ -545,27 +605,29 @@ impl<const N: usize> Stepper<N> {
         y: &[f64; N],
         h: f64,
         t1: f64,
-        k: &mut Stages<N>,
+        k: &mut Step<N>,
     ) -> Result<(), StepError<S::Error>> {
         let mut ys = [0.0; N];
+        // k2 has no weight in the solution nor in the dense output: it stays here.
+        let mut k2 = [0.0; N];
         for i in 0..N {
             ys[i] = y[i] + h * (A21 * k.k1[i]);
         }
-        self.call(sys, t + C2 * h, &ys, &mut k.k2)?;
+        self.call(sys, t + C2 * h, &ys, &mut k2)?;
         for i in 0..N {
-            ys[i] = y[i] + h * (A31 * k.k1[i] + A32 * k.k2[i]);
+            ys[i] = y[i] + h * (A31 * k.k1[i] + A32 * k2[i]);
         }
         self.call(sys, t + C3 * h, &ys, &mut k.k3)?;
         for i in 0..N {
-            ys[i] = y[i] + h * (A41 * k.k1[i] + A42 * k.k2[i] + A43 * k.k3[i]);
+            ys[i] = y[i] + h * (A41 * k.k1[i] + A42 * k2[i] + A43 * k.k3[i]);
         }
         self.call(sys, t + C4 * h, &ys, &mut k.k4)?;
         for i in 0..N {
-            ys[i] = y[i] + h * (A51 * k.k1[i] + A52 * k.k2[i] + A53 * k.k3[i] + A54 * k.k4[i]);
+            ys[i] = y[i] + h * (A51 * k.k1[i] + A52 * k2[i] + A53 * k.k3[i] + A54 * k.k4[i]);
         }
         self.call(sys, t + C5 * h, &ys, &mut k.k5)?;
         for i in 0..N {
-            ys[i] = y[i] + h * (A61 * k.k1[i] + A62 * k.k2[i] + A63 * k.k3[i] + A64 * k.k4[i] + A65 * k.k5[i]);
+            ys[i] = y[i] + h * (A61 * k.k1[i] + A62 * k2[i] + A63 * k.k3[i] + A64 * k.k4[i] + A65 * k.k5[i]);
         }
         // c6 = 1: the sixth stage is at the step's end, t1 exactly when landing on t_max.
         self.call(sys, t1, &ys, &mut k.k6)?;
@@ -573,8 +635,7 @@ impl<const N: usize> Stepper<N> {
         for i in 0..N {
             k.y1[i] = y[i] + h * (B1 * k.k1[i] + B3 * k.k3[i] + B4 * k.k4[i] + B5 * k.k5[i] + B6 * k.k6[i]);
         }
-        let y1 = k.y1;
-        self.call_as::<S, true>(sys, t1, &y1, &mut k.k7)?;
+        self.call_as::<S, true>(sys, t1, &k.y1, &mut k.f1)?;
         Ok(())
     }
 
@@ -649,25 +710,8 @@ fn clip(t: f64, h: f64, t_max: f64) -> (f64, f64) {
     }
 }
 
-/// The stages of one DP54 trial step, kept on the stack.
-struct Stages<const N: usize> {
-    k1: [f64; N],
-    k2: [f64; N],
-    k3: [f64; N],
-    k4: [f64; N],
-    k5: [f64; N],
-    k6: [f64; N],
-    k7: [f64; N],
-    y1: [f64; N],
-}
-
-impl<const N: usize> Stages<N> {
-    #[inline]
-    fn new(f0: &[f64; N]) -> Self {
-        let z = [0.0; N];
-        Self { k1: *f0, k2: z, k3: z, k4: z, k5: z, k6: z, k7: z, y1: z }
-    }
-
+/// The parts of an accepted or trial DP54 step that live in its [`Step`].
+impl<const N: usize> Step<N> {
     /// The RMS norm of the embedded error estimate e = h·Σ e_i k_i, each component scaled by
     /// atol + rtol·max(|y0_i|, |y1_i|) (HNW 1993, II.4, eq. 4.11).
     #[inline]
@@ -680,36 +724,22 @@ impl<const N: usize> Stages<N> {
                     + E4 * self.k4[i]
                     + E5 * self.k5[i]
                     + E6 * self.k6[i]
-                    + E7 * self.k7[i]);
+                    + E7 * self.f1[i]);
             let q = scaled(e, atol + rtol * y0[i].abs().max(self.y1[i].abs()));
             sum += q * q;
         }
         (sum / N.max(1) as f64).sqrt()
     }
 
-    /// The accepted step with Hairer's dense output coefficients (dopri5.f, DOPRI5/CONTD5).
+    /// Makes the trial step of `h` from (t0, y0) whose stages are here the accepted step to
+    /// `t1`; its dense output is worked out when first asked for.
     #[inline]
-    fn write_step(&self, t0: f64, t1: f64, h: f64, y0: &[f64; N], out: &mut Step<N>) {
-        for i in 0..N {
-            let dy = self.y1[i] - y0[i];
-            let c3 = h * self.k1[i] - dy;
-            out.dy[i] = dy;
-            out.c3[i] = c3;
-            out.c4[i] = dy - h * self.k7[i] - c3;
-            out.c5[i] = h
-                * (D1 * self.k1[i]
-                    + D3 * self.k3[i]
-                    + D4 * self.k4[i]
-                    + D5 * self.k5[i]
-                    + D6 * self.k6[i]
-                    + D7 * self.k7[i]);
-        }
-        out.t0 = t0;
-        out.t1 = t1;
-        out.y0 = *y0;
-        out.y1 = self.y1;
-        out.f1 = self.k7;
-        out.h = h;
+    fn accept(&mut self, t0: f64, t1: f64, h: f64, y0: &[f64; N]) {
+        self.t0 = t0;
+        self.t1 = t1;
+        self.y0 = *y0;
+        self.h = h;
+        self.dense = OnceCell::new();
     }
 }
 
