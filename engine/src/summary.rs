@@ -10,7 +10,7 @@
 //! whose error is h⁴/384 · max|v⁗| (de Boor 1978, ch. IV), so that it does not depend on where
 //! the steps happen to end.
 
-use crate::frames::{Body, Vec3};
+use crate::frames::{Body, Launch, Vec3};
 use crate::recorder::{Event, EventKind, Phase, Recorder, RecorderStop, Sample, Termination};
 use crate::sim::{Outcome, Simulation};
 
@@ -180,17 +180,21 @@ impl<'a> SummaryRecorder<'a> {
         }
     }
 
-    fn watch(&mut self, s: &Sample) {
+    /// Takes the maxima at a step end or an event into account; returns the speed, velocity
+    /// and acceleration of the centre of dry mass there, which a step end's peak search uses
+    /// too (worked out once: they are most of a step end's cost here).
+    fn watch(&mut self, s: &Sample) -> (f64, Vec3<Launch>, Vec3<Launch>) {
         let (v, a) = s.velocity_and_acceleration_of(&self.dry_cg);
-        let v = v.norm();
-        let a = if s.phase == Phase::Pad { 0.0 } else { a.norm() };
+        let speed = v.norm();
+        let accel = if s.phase == Phase::Pad { 0.0 } else { a.norm() };
         let m = &mut self.summary;
-        m.max_speed_m_s = m.max_speed_m_s.max(v);
+        m.max_speed_m_s = m.max_speed_m_s.max(speed);
         m.max_mach = m.max_mach.max(s.mach);
-        m.max_accel_m_s2 = m.max_accel_m_s2.max(a);
+        m.max_accel_m_s2 = m.max_accel_m_s2.max(accel);
         if s.t_s >= self.powered.0 && s.t_s <= self.powered.1 {
-            m.max_accel_powered_m_s2 = m.max_accel_powered_m_s2.max(a);
+            m.max_accel_powered_m_s2 = m.max_accel_powered_m_s2.max(accel);
         }
+        (speed, v, a)
     }
 
     /// Completes the summary with the outcome.
@@ -228,9 +232,7 @@ impl Recorder for SummaryRecorder<'_> {
         self.inner.row(s)
     }
     fn step(&mut self, s: &Sample) -> Result<(), RecorderStop> {
-        self.watch(s);
-        let (v, a) = s.velocity_and_acceleration_of(&self.dry_cg);
-        let speed = v.norm();
+        let (speed, v, a) = self.watch(s);
         let rate = if speed > 0.0 { v.dot(&a) / speed } else { 0.0 };
         // A peak of the speed inside the last step: refine it on the step ends' cubic. Only
         // within one phase and with no event since the last step end, where the equations and
