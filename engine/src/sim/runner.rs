@@ -2,6 +2,8 @@
 //! the termination rules, driving the integrator step by step (spec: Phases, Events and
 //! termination).
 
+use core::cell::Cell;
+
 use crate::frames::{Body, Launch, Mat3, Vec3};
 use crate::ode::{self, System};
 use crate::recorder::{Event, EventKind, Phase, Recorder, Sample, Termination};
@@ -17,8 +19,20 @@ pub(super) enum ChuteState {
     Open,
 }
 
-/// A point (t, y) and the centre of mass's height and rate there.
-pub(super) type LightMemo = (f64, State, (f64, f64));
+/// A point (t, y) and the centre of mass's height and rate there; empty while `t` is NaN (no
+/// time equals it). The time is a cell of its own, so that a slot at another time is told
+/// apart without reading its state.
+pub(super) struct LightMemo {
+    t: Cell<f64>,
+    y: Cell<State>,
+    v: Cell<(f64, f64)>,
+}
+
+impl LightMemo {
+    fn empty() -> Self {
+        Self { t: Cell::new(f64::NAN), y: Cell::new([0.0; N]), v: Cell::new((0.0, 0.0)) }
+    }
+}
 
 /// One event function's kind, for the search in a step.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,13 +67,13 @@ pub(super) struct Runner<'a> {
     /// The last two (t, y) whose centre-of-mass height and rate the event probes asked for,
     /// and which of the two was asked last: a step's probes ask at its start and its end, and
     /// its end is the next step's start.
-    pub(super) light_memo: [core::cell::Cell<Option<LightMemo>>; 2],
-    pub(super) light_recent: core::cell::Cell<usize>,
+    pub(super) light_memo: [LightMemo; 2],
+    pub(super) light_recent: Cell<usize>,
     /// The derivative evaluations the flight makes outside the integrators: the pad's liftoff
     /// margins, the derivative at each interval's start (f0, the right-hand limit after a stop
     /// or an event), and the samples its events, its step ends and its user event functions
     /// evaluate afresh. Rows are not counted: their number is the caller's choice.
-    pub(super) evaluations: core::cell::Cell<u64>,
+    pub(super) evaluations: Cell<u64>,
 }
 
 impl<'a> Runner<'a> {
@@ -120,9 +134,9 @@ impl<'a> Runner<'a> {
             next_row_s: 0.0,
             steps: 0,
             probe_buf: Vec::new(),
-            light_memo: [core::cell::Cell::new(None), core::cell::Cell::new(None)],
-            light_recent: core::cell::Cell::new(0),
-            evaluations: core::cell::Cell::new(0),
+            light_memo: [LightMemo::empty(), LightMemo::empty()],
+            light_recent: Cell::new(0),
+            evaluations: Cell::new(0),
         }
     }
 
@@ -295,11 +309,9 @@ impl<'a> Runner<'a> {
     /// Height of the centre of mass and its rate, without the full derivative.
     pub(super) fn light(&self, t: f64, y: &State) -> (f64, f64) {
         for (i, slot) in self.light_memo.iter().enumerate() {
-            if let Some((tm, ym, v)) = slot.get() {
-                if tm == t && ym == *y {
-                    self.light_recent.set(i);
-                    return v;
-                }
+            if slot.t.get() == t && slot.y.get() == *y {
+                self.light_recent.set(i);
+                return slot.v.get();
             }
         }
         let v = match self.ctx.cached(t, y) {
@@ -308,7 +320,10 @@ impl<'a> Runner<'a> {
         };
         // Into the slot asked for less recently.
         let i = 1 - self.light_recent.get();
-        self.light_memo[i].set(Some((t, *y, v)));
+        let slot = &self.light_memo[i];
+        slot.t.set(t);
+        slot.y.set(*y);
+        slot.v.set(v);
         self.light_recent.set(i);
         v
     }
@@ -545,6 +560,10 @@ impl<'a> Runner<'a> {
         let mut last_sample = self.sample(t, &y)?;
         // The step the loop writes into, boxed so that the flight's frame stays small.
         let mut step = Box::new(ode::Step::<N>::empty());
+        // The centre of mass's height and rate at the last step's end, when the next step starts
+        // there untouched: no event was looked for in it (so no other point was asked about
+        // since) and no stop time or cut came (so the state and the equations are the same).
+        let mut light_at_end: Option<(f64, f64)> = None;
 
         let termination = 'flight: loop {
             if fresh {
@@ -613,8 +632,13 @@ impl<'a> Runner<'a> {
             let mut found: Vec<(f64, Probe)> = Vec::new();
             // The centre of mass's height and rate at both ends, once for all the probes that
             // watch them.
+            let carried = light_at_end.take();
             let lit = if probes.iter().any(Probe::is_light) {
-                Some((self.light(step.t0, &step.y0), self.light(step.t1, &step.y1)))
+                let l0 = match carried {
+                    Some(l) => l,
+                    None => self.light(step.t0, &step.y0),
+                };
+                Some((l0, self.light(step.t1, &step.y1)))
             } else {
                 None
             };
@@ -654,6 +678,9 @@ impl<'a> Runner<'a> {
             found.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
             let cut = found.iter().find(|(_, p)| self.cuts(p)).map(|c| c.0);
             let t_end = cut.unwrap_or(step.t1);
+            if found.is_empty() && t_end < tb {
+                light_at_end = lit.map(|(_, l1)| l1);
+            }
             let y_end = if cut.is_some() { step.eval(t_end) } else { step.y1 };
 
             t = t_end;
