@@ -19,7 +19,8 @@ use super::coefficients::{
 use super::fins::{
     fin_count_interference, fin_pressure_cd, fin_roll, fin_wetted_area_m2, roll_position_matrix, FinAero, TubeFinAero,
 };
-use super::{Aerodynamics, Drag, Lift, LiftKind, MachColumns};
+use super::table::{lerp, At};
+use super::{Aerodynamics, Drag, Flow, Lift, LiftKind, MachColumns, MachGrid};
 use crate::rocket::{Component, Placed};
 use core::f64::consts::PI;
 
@@ -67,6 +68,15 @@ pub fn mach_grid() -> Vec<f64> {
     g.extend((101..=150).map(|i| f64::from(i) / 50.0));
     g.extend((61..=100).map(|i| f64::from(i) / 20.0));
     g
+}
+
+/// [`mach_grid`] indexed once for the process: every computed drag and lift is sampled on this
+/// one grid, so that a flight locates its Mach number once for both
+/// ([`MachColumns::same_grid`]).
+fn computed_grid() -> &'static MachGrid {
+    static GRID: std::sync::LazyLock<MachGrid> =
+        std::sync::LazyLock::new(|| MachGrid::new("mach", mach_grid()).expect("an increasing, finite grid"));
+    &GRID
 }
 
 /// The inputs the computed model reads, written out exactly: the options and each shape at its
@@ -227,7 +237,7 @@ fn lift_of(components: &[Placed], opts: &BuildOptions) -> Lift {
     let kinds = surfaces.iter().map(|s| s.0).collect();
     let names = surfaces.iter().map(|s| s.1.clone()).collect();
     let roll = !rolls.is_empty();
-    Lift::sampled(mach_grid(), kinds, names, roll, |m| {
+    Lift::sampled(computed_grid(), kinds, names, roll, |m| {
         let mut row: Vec<f64> = surfaces
             .iter()
             .flat_map(|s| {
@@ -447,7 +457,7 @@ impl DragBuildup {
         }
         let wet: Vec<f64> = groups.iter().map(|g| g.1).collect();
         let rough: Vec<f64> = groups.iter().map(|g| roughness_limited_cf(g.0, length)).collect();
-        let columns = MachColumns::sample(mach_grid(), GROUPS + wet.len(), |m| {
+        let columns = MachColumns::sample_on(computed_grid(), GROUPS + wet.len(), |m| {
             let mut row = vec![
                 overrides + pressure.iter().map(|f| f(m)).sum::<f64>(),
                 base.iter().map(|f| f(m)).sum::<f64>(),
@@ -472,28 +482,50 @@ impl DragBuildup {
     /// base drag; Niskanen 2013, section 3.4.5 leaves the base whole, as OpenRocket 23.09 does).
     #[inline]
     pub fn cd(&self, mach: f64, re: f64, exit_area_m2: f64) -> DragSplit {
-        let c = &self.columns;
-        let at = c.locate(mach);
+        self.cd_at(self.locate(mach), mach, re, exit_area_m2)
+    }
+
+    /// Where Mach `mach` falls in the drag's table.
+    #[inline(always)]
+    pub fn locate(&self, mach: f64) -> At {
+        self.columns.locate(mach)
+    }
+
+    /// Whether `columns` are on the drag table's grid, so that its [`DragBuildup::locate`]
+    /// serves them too.
+    #[inline(always)]
+    pub fn on_grid_of(&self, columns: &MachColumns) -> bool {
+        self.columns.same_grid(columns)
+    }
+
+    /// The Reynolds number of a flow on the rocket's length, ρ V L/μ.
+    #[inline(always)]
+    pub fn reynolds(&self, flow: &Flow) -> f64 {
+        flow.rho_kg_m3 * flow.speed_m_s * self.length_m / flow.viscosity_pa_s
+    }
+
+    /// [`DragBuildup::cd`] at Mach `mach`, located in the drag's table at `at`.
+    #[inline]
+    pub fn cd_at(&self, at: At, mach: f64, re: f64, exit_area_m2: f64) -> DragSplit {
+        let row = self.columns.row(at);
+        let (fixed, groups) = row.pairs.split_at(GROUPS);
+        let get = |c: usize| lerp(fixed[c], row.dm);
         let friction = if self.perfect_finish {
             let cf = perfect_finish_cf(re, mach);
             self.wet
                 .iter()
-                .enumerate()
-                .map(|(g, w)| {
-                    let r = c.get(at, GROUPS + g);
+                .zip(groups)
+                .map(|(w, &r)| {
+                    let r = lerp(r, row.dm);
                     w * if re > 1e6 && r > cf { r } else { cf }
                 })
                 .sum::<f64>()
         } else {
-            let cf = turbulent_cf(re) * c.get(at, TURBULENT);
-            self.wet.iter().enumerate().map(|(g, w)| w * cf.max(c.get(at, GROUPS + g))).sum::<f64>()
+            let cf = turbulent_cf(re) * get(TURBULENT);
+            self.wet.iter().zip(groups).map(|(w, &r)| w * cf.max(lerp(r, row.dm))).sum::<f64>()
         };
-        let base = c.get(at, BASE) - c.get(at, BASE_PER_AREA) * exit_area_m2.min(self.aft_base_area_m2);
-        DragSplit {
-            friction: self.factor * friction,
-            pressure: self.factor * c.get(at, PRESSURE),
-            base: self.factor * base,
-        }
+        let base = get(BASE) - get(BASE_PER_AREA) * exit_area_m2.min(self.aft_base_area_m2);
+        DragSplit { friction: self.factor * friction, pressure: self.factor * get(PRESSURE), base: self.factor * base }
     }
 }
 

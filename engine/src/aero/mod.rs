@@ -24,6 +24,8 @@ pub mod table;
 pub use build::{computed, computed_drag_and_lift, computed_lift, BuildOptions, DragBuildup, DragSplit};
 pub use table::{MachAlphaTable, MachColumns, MachGrid, MachTable};
 
+use table::lerp;
+
 use crate::frames::{Body, Vec3};
 
 /// Errors in an aerodynamic description.
@@ -140,17 +142,17 @@ impl Lift {
         }
     }
 
-    /// Sampled on `mach`: `row(m)` returns each component's (coefficient, station), then C_l0
-    /// and C_lp when `roll`.
+    /// Sampled on `grid` (shared, not copied): `row(m)` returns each component's (coefficient,
+    /// station), then C_l0 and C_lp when `roll`.
     pub fn sampled<F: FnMut(f64) -> Vec<f64>>(
-        mach: Vec<f64>,
+        grid: &MachGrid,
         kinds: Vec<LiftKind>,
         names: Vec<String>,
         roll: bool,
         row: F,
     ) -> Self {
         let cols = 2 * kinds.len() + if roll { 2 } else { 0 };
-        Self { columns: MachColumns::sample(mach, cols, row), kinds, names, roll, table: None }
+        Self { columns: MachColumns::sample_on(grid, cols, row), kinds, names, roll, table: None }
     }
 
     /// Whether there is any normal force at all.
@@ -330,10 +332,7 @@ impl Aerodynamics {
                     power_off.at(flow.mach)
                 }
             }
-            Drag::Computed(b) => {
-                let re = flow.rho_kg_m3 * flow.speed_m_s * b.length_m / flow.viscosity_pa_s;
-                b.cd(flow.mach, re, flow.exit_area_m2).total()
-            }
+            Drag::Computed(b) => b.cd(flow.mach, b.reynolds(flow), flow.exit_area_m2).total(),
         }
     }
 
@@ -361,58 +360,77 @@ impl Aerodynamics {
         let speed = flow.speed_m_s;
         let u = flow.v_cm_air;
         let w = flow.omega;
-        let mut force = match &self.drag {
+        let lift = &self.lift;
+        // The axial force, and where the Mach number falls in the lift's columns when the
+        // computed drag located it on the same grid already (the computed model samples both
+        // on one grid).
+        let (drag_z, located) = match &self.drag {
             Drag::Declared { .. } => {
                 let cd = self.drag_coefficient(flow);
-                match drag_area {
-                    None => Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * area * cd * speed * u.z()),
-                    Some(f) => Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * f(area * cd) * speed * u.z()),
-                }
+                let z = match drag_area {
+                    None => -0.5 * rho * area * cd * speed * u.z(),
+                    Some(f) => -0.5 * rho * f(area * cd) * speed * u.z(),
+                };
+                (z, None)
             }
-            Drag::Computed(_) => {
-                let cd = self.drag_coefficient(flow);
+            Drag::Computed(b) => {
+                let at = b.locate(flow.mach);
+                let cd = b.cd_at(at, flow.mach, b.reynolds(flow), flow.exit_area_m2).total();
                 let cross = (u.x() * u.x() + u.y() * u.y()).sqrt();
                 let growth = coefficients::axial_drag_growth(cross.atan2(u.z().abs()));
                 let cd_a = match drag_area {
                     None => area * cd,
                     Some(f) => f(area * cd),
                 };
-                Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * cd_a * speed * speed * growth * u.z().signum())
+                let z = -0.5 * rho * cd_a * speed * speed * growth * u.z().signum();
+                (z, b.on_grid_of(&lift.columns).then_some(at))
             }
         };
-        let mut moment = Vec3::<Body>::zeros();
-        let lift = &self.lift;
         if lift.kinds.is_empty() && lift.table.is_none() && !lift.roll {
-            return Loads { force, moment };
+            return Loads { force: Vec3::new(0.0, 0.0, drag_z), moment: Vec3::zeros() };
         }
-        let at = lift.columns.locate(flow.mach);
+        let row = lift.columns.row(located.unwrap_or_else(|| lift.columns.locate(flow.mach)));
+        let (surfaces, roll) = row.pairs.split_at(2 * lift.kinds.len());
+        let (surfaces, _) = surfaces.as_chunks::<2>();
         let k_all = -0.5 * rho * area;
-        // Each component's force at a flow v: −½ρA c (|v| or |v_⊥|) (M) v_⊥.
-        let component = |k: usize, c: f64, v: Vec3<Body>| -> Vec3<Body> {
-            match lift.kinds[k] {
+        // Each component's force at a flow v: −½ρA c (|v| or |v_⊥|) (M) v_⊥, across z_B.
+        let component = |kind: LiftKind, c: f64, v: Vec3<Body>| -> (f64, f64) {
+            match kind {
                 LiftKind::Slope => {
                     let s = k_all * c * v.norm();
-                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                    (s * v.x(), s * v.y())
                 }
                 LiftKind::BodyLift => {
                     let s = k_all * c * (v.x() * v.x() + v.y() * v.y()).sqrt();
-                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                    (s * v.x(), s * v.y())
                 }
                 LiftKind::Directional([xx, xy, yy]) => {
                     let s = k_all * c * v.norm();
-                    Vec3::new(s * (xx * v.x() + xy * v.y()), s * (xy * v.x() + yy * v.y()), 0.0)
+                    (s * (xx * v.x() + xy * v.y()), s * (xy * v.x() + yy * v.y()))
                 }
             }
         };
-        match &lift.table {
+        // A component at p = −x z_B (x its station) flies in v_O + ω × p = v_O + x (−ω_y, ω_x, 0)
+        // and adds p × F = x (F_y, −F_x, 0) to the moment. Written out, the products with p's
+        // and F's zero components that the cross products computed are gone; they only ever
+        // gave zeros, whose signs the sums below (from +0) drop, so the bits are the same.
+        let (mut fx, mut fy, mut mx, mut my) = (0.0, 0.0, 0.0, 0.0);
+        let mut add = |x: f64, (f_x, f_y): (f64, f64)| {
+            fx += f_x;
+            fy += f_y;
+            mx += x * f_y;
+            my -= x * f_x;
+        };
+        let v_o = flow.v_o_air;
+        let at_station = |x: f64| Vec3::<Body>::new(v_o.x() - w.y() * x, v_o.y() + w.x() * x, v_o.z());
+        // Whether any force was added, whose zero axial part the sum took in.
+        let added = match &lift.table {
             None => {
-                for k in 0..lift.kinds.len() {
-                    let c = lift.columns.get(at, 2 * k);
-                    let p = Vec3::<Body>::new(0.0, 0.0, -lift.columns.get(at, 2 * k + 1));
-                    let f = component(k, c, flow.v_o_air + w.cross(&p));
-                    force += f;
-                    moment += p.cross(&f);
+                for (&kind, &[c, x]) in lift.kinds.iter().zip(surfaces) {
+                    let (c, x) = (lerp(c, row.dm), lerp(x, row.dm));
+                    add(x, component(kind, c, at_station(x)));
                 }
+                !lift.kinds.is_empty()
             }
             Some(t) => {
                 // The table's C_N along the crossing air at the centre of mass's flow.
@@ -421,26 +439,25 @@ impl Aerodynamics {
                     let alpha = cross.atan2(u.z());
                     let cn = t.cn.at(flow.mach, alpha);
                     let s = k_all * speed * speed * cn / cross;
-                    let f = Vec3::<Body>::new(s * u.x(), s * u.y(), 0.0);
-                    let p = Vec3::<Body>::new(0.0, 0.0, -t.cp_station_m.at(flow.mach, alpha));
-                    force += f;
-                    moment += p.cross(&f);
+                    add(t.cp_station_m.at(flow.mach, alpha), (s * u.x(), s * u.y()));
                 }
                 // The rotation's part: each component's force in its own flow less in the
                 // centre of mass's (zero without rotation).
-                for k in 0..lift.kinds.len() {
-                    let c = lift.columns.get(at, 2 * k);
-                    let p = Vec3::<Body>::new(0.0, 0.0, -lift.columns.get(at, 2 * k + 1));
-                    let f = component(k, c, flow.v_o_air + w.cross(&p)) - component(k, c, u);
-                    force += f;
-                    moment += p.cross(&f);
+                for (&kind, &[c, x]) in lift.kinds.iter().zip(surfaces) {
+                    let (c, x) = (lerp(c, row.dm), lerp(x, row.dm));
+                    let (own, cm) = (component(kind, c, at_station(x)), component(kind, c, u));
+                    add(x, (own.0 - cm.0, own.1 - cm.1));
                 }
+                cross > 0.0 || !lift.kinds.is_empty()
             }
-        }
+        };
+        // The forces' axial parts were zeros: adding one keeps a zero drag's sign as their sum
+        // did (−0 + 0 = +0).
+        let force = Vec3::<Body>::new(fx, fy, if added { drag_z + 0.0 } else { drag_z });
+        let mut moment = Vec3::<Body>::new(mx, my, 0.0);
         if lift.roll {
             let d = self.reference_length_m;
-            let c = 2 * lift.kinds.len();
-            let (c_l0, c_lp) = (lift.columns.get(at, c), lift.columns.get(at, c + 1));
+            let (c_l0, c_lp) = (lerp(roll[0], row.dm), lerp(roll[1], row.dm));
             let mz = 0.5 * rho * speed * area * d * c_l0 * u.z() + 0.25 * rho * speed * area * d * d * c_lp * w.z();
             moment += Vec3::new(0.0, 0.0, mz);
         }
@@ -463,5 +480,184 @@ impl Aerodynamics {
             return bad("max_mach", "must be positive");
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rocket::{BodyTube, Component, FinSet, NoseCone, NoseShape, PartMass, Placed, Surface, Transition};
+
+    /// The loads as they were written before the components' flows and moments were written
+    /// out: full cross products ω × p and p × F, each force a vector, and the Mach number
+    /// located in every table on its own.
+    fn loads_by_cross_products(a: &Aerodynamics, flow: &Flow, drag_area: Option<&dyn Fn(f64) -> f64>) -> Loads {
+        let (rho, area, speed, u, w) = (flow.rho_kg_m3, a.reference_area_m2, flow.speed_m_s, flow.v_cm_air, flow.omega);
+        let mut force = match &a.drag {
+            Drag::Declared { .. } => {
+                let cd = a.drag_coefficient(flow);
+                let z = match drag_area {
+                    None => -0.5 * rho * area * cd * speed * u.z(),
+                    Some(f) => -0.5 * rho * f(area * cd) * speed * u.z(),
+                };
+                Vec3::<Body>::new(0.0, 0.0, z)
+            }
+            Drag::Computed(_) => {
+                let cd = a.drag_coefficient(flow);
+                let cross = (u.x() * u.x() + u.y() * u.y()).sqrt();
+                let growth = coefficients::axial_drag_growth(cross.atan2(u.z().abs()));
+                let cd_a = drag_area.map_or(area * cd, |f| f(area * cd));
+                Vec3::<Body>::new(0.0, 0.0, -0.5 * rho * cd_a * speed * speed * growth * u.z().signum())
+            }
+        };
+        let mut moment = Vec3::<Body>::zeros();
+        let lift = &a.lift;
+        if lift.kinds.is_empty() && lift.table.is_none() && !lift.roll {
+            return Loads { force, moment };
+        }
+        let k_all = -0.5 * rho * area;
+        let component = |k: usize, c: f64, v: Vec3<Body>| -> Vec3<Body> {
+            match lift.kinds[k] {
+                LiftKind::Slope => {
+                    let s = k_all * c * v.norm();
+                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                }
+                LiftKind::BodyLift => {
+                    let s = k_all * c * (v.x() * v.x() + v.y() * v.y()).sqrt();
+                    Vec3::new(s * v.x(), s * v.y(), 0.0)
+                }
+                LiftKind::Directional([xx, xy, yy]) => {
+                    let s = k_all * c * v.norm();
+                    Vec3::new(s * (xx * v.x() + xy * v.y()), s * (xy * v.x() + yy * v.y()), 0.0)
+                }
+            }
+        };
+        if let Some(t) = &lift.table {
+            let cross = (u.x() * u.x() + u.y() * u.y()).sqrt();
+            if cross > 0.0 {
+                let alpha = cross.atan2(u.z());
+                let s = k_all * speed * speed * t.cn.at(flow.mach, alpha) / cross;
+                let f = Vec3::<Body>::new(s * u.x(), s * u.y(), 0.0);
+                let p = Vec3::<Body>::new(0.0, 0.0, -t.cp_station_m.at(flow.mach, alpha));
+                force += f;
+                moment += p.cross(&f);
+            }
+        }
+        for k in 0..lift.kinds.len() {
+            let (c, x) = lift.surface_at(k, flow.mach);
+            let p = Vec3::<Body>::new(0.0, 0.0, -x);
+            let mut f = component(k, c, flow.v_o_air + w.cross(&p));
+            if lift.table.is_some() {
+                f = f - component(k, c, u);
+            }
+            force += f;
+            moment += p.cross(&f);
+        }
+        if let Some((c_l0, c_lp)) = lift.roll_at(flow.mach) {
+            let d = a.reference_length_m;
+            let mz = 0.5 * rho * speed * area * d * c_l0 * u.z() + 0.25 * rho * speed * area * d * d * c_lp * w.z();
+            moment += Vec3::new(0.0, 0.0, mz);
+        }
+        Loads { force, moment }
+    }
+
+    /// A nose, a tube, `fins` fins and a boattail.
+    fn components(fins: u32) -> Vec<Placed> {
+        let (r, surface) = (0.05, Surface::default());
+        let mass = PartMass::Given { mass_kg: 0.2, cg_from_fore_m: None };
+        let nose = NoseCone { shape: NoseShape::VonKarman, length_m: 0.4, base_radius_m: r, surface, mass };
+        let tail = Transition {
+            length_m: 0.08,
+            fore_radius_m: r,
+            aft_radius_m: 0.04,
+            shape: NoseShape::Conical,
+            surface,
+            mass,
+        };
+        vec![
+            Placed { station_m: 0.0, component: Component::NoseCone(nose) },
+            Placed {
+                station_m: 0.4,
+                component: Component::BodyTube(BodyTube { length_m: 1.6, radius_m: r, surface, mass }),
+            },
+            Placed {
+                station_m: 1.7,
+                component: Component::FinSet(FinSet::trapezoidal(fins, 0.2, 0.1, 0.1, 0.1, 0.004, 0.05, r, None, mass)),
+            },
+            Placed { station_m: 2.0, component: Component::Transition(tail) },
+        ]
+    }
+
+    /// The written-out flows and moments, and the one Mach lookup the computed drag and lift
+    /// share, give the cross products' loads bit for bit: on computed models (four fins, and
+    /// two fins with their directional lift), declared drag on RocketPy-style lift, a declared
+    /// normal-force table, and air brakes' drag area; over 20,000 flows with rates and
+    /// velocities of either sign, exact zeros of either sign among them, from Mach 0 to 4.9.
+    #[test]
+    fn regress_written_out_loads_are_the_cross_products() {
+        let opts = build::BuildOptions::new(0.1);
+        let mut models = vec![build::computed(&components(4), &opts), build::computed(&components(2), &opts)];
+        let mut declared = models[0].clone();
+        declared.drag = Drag::Declared {
+            power_off: MachTable::new("cd", vec![0.0, 0.8, 1.2, 3.0], vec![0.4, 0.45, 0.7, 0.5]).unwrap(),
+            power_on: MachTable::constant(0.38),
+        };
+        declared.lift = Lift::from_surfaces(
+            vec![
+                LiftSurface::slope("nose", MachTable::constant(2.0), 0.2),
+                LiftSurface::slope("fins", MachTable::new("f", vec![0.0, 1.0, 2.0], vec![6.0, 7.5, 4.0]).unwrap(), 1.8),
+            ],
+            Some(Roll { c_l0: 0.01, c_lp: -3.0 }),
+        );
+        models.push(declared);
+        let mut tabled = models[0].clone();
+        let (mach, alpha) = (vec![0.0, 1.0, 3.0], vec![0.0, 0.1, 0.3]);
+        let cn: Vec<Vec<f64>> = mach.iter().map(|m| alpha.iter().map(|a| (8.0 + m) * a).collect()).collect();
+        let cp: Vec<Vec<f64>> = mach.iter().map(|m| alpha.iter().map(|a| 1.4 + 0.1 * m - a).collect()).collect();
+        tabled.lift.table = Some(NormalTable {
+            cn: MachAlphaTable::new("cn", mach.clone(), alpha.clone(), &cn).unwrap(),
+            cp_station_m: MachAlphaTable::new("cp", mach, alpha, &cp).unwrap(),
+        });
+        models.push(tabled);
+        let brakes = |cd_a: f64| 0.8 * cd_a + 1e-3;
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (n, a) in models.iter().enumerate() {
+            for i in 0..5_000 {
+                // Every fourth component an exact zero of either sign, the rest of either sign.
+                let mut c = |scale: f64| match (next() * 8.0) as u32 {
+                    0 => 0.0,
+                    1 => -0.0,
+                    _ => scale * (2.0 * next() - 1.0),
+                };
+                let v_cm_air = Vec3::<Body>::new(c(40.0), c(40.0), c(300.0));
+                let omega = Vec3::<Body>::new(c(3.0), c(3.0), c(20.0));
+                let v_o_air = v_cm_air + omega.cross(&Vec3::new(0.0, 0.0, 1.1));
+                let mach = 4.9 * next();
+                let flow = Flow {
+                    v_o_air,
+                    v_cm_air,
+                    omega,
+                    speed_m_s: v_cm_air.norm(),
+                    mach,
+                    rho_kg_m3: 1.2 * next(),
+                    viscosity_pa_s: 1.8e-5,
+                    powered: i % 3 == 0,
+                    exit_area_m2: 1e-3 * next(),
+                };
+                let area: Option<&dyn Fn(f64) -> f64> = if i % 2 == 0 { None } else { Some(&brakes) };
+                let (got, want) = (a.loads_with(&flow, area), loads_by_cross_products(a, &flow, area));
+                for (g, w) in [(got.force, want.force), (got.moment, want.moment)] {
+                    for k in 0..3 {
+                        assert_eq!(g.v[k].to_bits(), w.v[k].to_bits(), "model {n}, {flow:?}: {g:?} vs {w:?}");
+                    }
+                }
+            }
+        }
     }
 }

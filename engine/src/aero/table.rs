@@ -177,34 +177,70 @@ fn slopes(mach: &[f64], values: &[f64], cols: usize) -> Vec<f64> {
 pub struct MachColumns {
     grid: MachGrid,
     cols: usize,
-    value: Arc<[f64]>,
-    slope: Arc<[f64]>,
+    /// Row by row, each column's value at the row's Mach number and its slope to the next row
+    /// ([`slopes`]; 0 on the last row): a lookup reads the pair side by side, and a located row
+    /// is one slice, so reading its columns in turn checks one bound, not two a column.
+    data: Arc<[[f64; 2]]>,
     /// Whether every value and slope is finite, found once where the columns are sampled (they
     /// never change after): a flight checks its aerodynamics three times before it flies, and
     /// the pass over a computed model's 291 rows at each was 3 % of a sweep's run.
     finite: bool,
 }
 
-/// A located Mach number: the row and the offset into its interval.
+/// A located Mach number: the grid's row and the offset into its interval, good for every
+/// set of columns on the grid.
 #[derive(Clone, Copy, Debug)]
 pub struct At {
     row: usize,
     dm: f64,
 }
 
+/// One located row of a [`MachColumns`]: each column's value at the Mach number it was located
+/// at is `v + dm·s` of its (value, slope) pair, as [`MachColumns::get`] computes it.
+#[derive(Clone, Copy, Debug)]
+pub struct Row<'a> {
+    /// The row's (value, slope) pairs, one a column.
+    pub pairs: &'a [[f64; 2]],
+    /// The offset into the row's interval.
+    pub dm: f64,
+}
+
+impl Row<'_> {
+    /// Column `c`.
+    #[inline(always)]
+    pub fn get(&self, c: usize) -> f64 {
+        lerp(self.pairs[c], self.dm)
+    }
+}
+
+/// A (value, slope) pair at an offset `dm` into its interval: v + dm·s.
+#[inline(always)]
+pub fn lerp([v, s]: [f64; 2], dm: f64) -> f64 {
+    v + dm * s
+}
+
 impl MachColumns {
     /// Columns `f(mach)` (each call returns the row of `cols` values) sampled on `mach`, a
     /// strictly increasing, finite, non-negative grid.
-    pub fn sample<F: FnMut(f64) -> Vec<f64>>(mach: Vec<f64>, cols: usize, mut f: F) -> Self {
+    pub fn sample<F: FnMut(f64) -> Vec<f64>>(mach: Vec<f64>, cols: usize, f: F) -> Self {
+        Self::sample_on(&MachGrid::indexed(mach), cols, f)
+    }
+
+    /// [`MachColumns::sample`] on a grid already indexed, which the columns share rather than
+    /// copy: columns on the same grid can then be read at one [`MachColumns::locate`]
+    /// ([`MachColumns::same_grid`]).
+    pub fn sample_on<F: FnMut(f64) -> Vec<f64>>(grid: &MachGrid, cols: usize, mut f: F) -> Self {
+        let mach = grid.points();
         let mut value = Vec::with_capacity(mach.len() * cols);
-        for &m in &mach {
+        for &m in mach {
             let row = f(m);
             debug_assert_eq!(row.len(), cols);
             value.extend(row);
         }
-        let slope = slopes(&mach, &value, cols);
+        let slope = slopes(mach, &value, cols);
         let finite = value.iter().chain(&slope).all(|v| v.is_finite());
-        Self { grid: MachGrid::indexed(mach), cols, value: value.into(), slope: slope.into(), finite }
+        let data = value.iter().zip(&slope).map(|(&v, &s)| [v, s]).collect();
+        Self { grid: grid.clone(), cols, data, finite }
     }
 
     /// Whether every sample and interval slope is finite (so that every lookup is): one pass
@@ -222,13 +258,27 @@ impl MachColumns {
     #[inline(always)]
     pub fn locate(&self, m: f64) -> At {
         let (row, dm) = self.grid.locate(m);
-        At { row: row * self.cols, dm }
+        At { row, dm }
+    }
+
+    /// Whether `other` is sampled on this grid itself (the same shared points, not only equal
+    /// ones), so that an `At` located in one reads the same Mach number in the other.
+    #[inline(always)]
+    pub fn same_grid(&self, other: &MachColumns) -> bool {
+        Arc::ptr_eq(&self.grid.mach, &other.grid.mach)
+    }
+
+    /// The row at a located Mach number.
+    #[inline(always)]
+    pub fn row(&self, at: At) -> Row<'_> {
+        let start = at.row * self.cols;
+        Row { pairs: &self.data[start..start + self.cols], dm: at.dm }
     }
 
     /// Column `c` at a located Mach number.
     #[inline(always)]
     pub fn get(&self, at: At, c: usize) -> f64 {
-        self.value[at.row + c] + at.dm * self.slope[at.row + c]
+        lerp(self.data[at.row * self.cols + c], at.dm)
     }
 
     /// Column `c` at Mach `m`.
