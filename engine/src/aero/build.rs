@@ -504,28 +504,37 @@ impl DragBuildup {
         flow.rho_kg_m3 * flow.speed_m_s * self.length_m / flow.viscosity_pa_s
     }
 
-    /// [`DragBuildup::cd`] at Mach `mach`, located in the drag's table at `at`.
-    #[inline]
+    /// [`DragBuildup::cd`] at Mach `mach`, located in the drag's table at `at`. Inlined into
+    /// the loads, which call it at every evaluation: a call there cost the saving of every
+    /// register and the split's return through memory.
+    #[inline(always)]
     pub fn cd_at(&self, at: At, mach: f64, re: f64, exit_area_m2: f64) -> DragSplit {
         let row = self.columns.row(at);
         let (fixed, groups) = row.pairs.split_at(GROUPS);
         let get = |c: usize| lerp(fixed[c], row.dm);
         let friction = if self.perfect_finish {
-            let cf = perfect_finish_cf(re, mach);
-            self.wet
-                .iter()
-                .zip(groups)
-                .map(|(w, &r)| {
-                    let r = lerp(r, row.dm);
-                    w * if re > 1e6 && r > cf { r } else { cf }
-                })
-                .sum::<f64>()
+            self.perfect_finish_friction(groups, row.dm, mach, re)
         } else {
             let cf = turbulent_cf(re) * get(TURBULENT);
             self.wet.iter().zip(groups).map(|(w, &r)| w * cf.max(lerp(r, row.dm))).sum::<f64>()
         };
         let base = get(BASE) - get(BASE_PER_AREA) * exit_area_m2.min(self.aft_base_area_m2);
         DragSplit { friction: self.factor * friction, pressure: self.factor * get(PRESSURE), base: self.factor * base }
+    }
+
+    /// The perfect finish's skin friction (OpenRocket's option, few flights): out of line, so
+    /// that the turbulent flights' inlined drag stays small.
+    #[inline(never)]
+    fn perfect_finish_friction(&self, groups: &[[f64; 2]], dm: f64, mach: f64, re: f64) -> f64 {
+        let cf = perfect_finish_cf(re, mach);
+        self.wet
+            .iter()
+            .zip(groups)
+            .map(|(w, &r)| {
+                let r = lerp(r, dm);
+                w * if re > 1e6 && r > cf { r } else { cf }
+            })
+            .sum::<f64>()
     }
 }
 

@@ -120,8 +120,8 @@ impl Lift {
     pub fn from_surfaces(surfaces: Vec<LiftSurface>, roll: Option<Roll>) -> Self {
         let mut grid: Vec<f64> = vec![0.0];
         for s in &surfaces {
-            grid.extend_from_slice(s.cn_alpha.points().0);
-            grid.extend_from_slice(s.station_m.points().0);
+            grid.extend_from_slice(s.cn_alpha.mach());
+            grid.extend_from_slice(s.station_m.mach());
         }
         grid.sort_by(f64::total_cmp);
         grid.dedup();
@@ -382,7 +382,9 @@ impl Aerodynamics {
                     None => area * cd,
                     Some(f) => f(area * cd),
                 };
-                let z = -0.5 * rho * cd_a * speed * speed * growth * u.z().signum();
+                // The sign of u_z as `signum` gives it, in fewer instructions; it differs only
+                // for a NaN, where the speed makes the force NaN anyway.
+                let z = -0.5 * rho * cd_a * speed * speed * growth * 1.0f64.copysign(u.z());
                 (z, b.on_grid_of(&lift.columns).then_some(at))
             }
         };
@@ -548,7 +550,7 @@ mod tests {
             let p = Vec3::<Body>::new(0.0, 0.0, -x);
             let mut f = component(k, c, flow.v_o_air + w.cross(&p));
             if lift.table.is_some() {
-                f = f - component(k, c, u);
+                f -= component(k, c, u);
             }
             force += f;
             moment += p.cross(&f);

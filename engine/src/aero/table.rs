@@ -22,14 +22,20 @@ pub struct MachGrid {
     cell: Arc<[u32]>,
     /// Cells per unit Mach.
     cells_per_mach: f64,
+    /// The first and last Mach numbers and the last point's index, kept beside the shared
+    /// data so that a lookup's end checks read no slice and check no bound.
+    lo: f64,
+    hi: f64,
+    last: usize,
 }
 
 impl MachGrid {
     /// The grid with its index (`mach` strictly increasing, finite, at least one point).
     fn indexed(mach: Vec<f64>) -> Self {
         let n = mach.len();
+        let (lo, hi, last) = (mach[0], mach[n - 1], n - 1);
         if n < 2 {
-            return Self { mach: mach.into(), cell: Arc::new([]), cells_per_mach: 0.0 };
+            return Self { mach: mach.into(), cell: Arc::new([]), cells_per_mach: 0.0, lo, hi, last };
         }
         let cells = CELLS_PER_INTERVAL * (n - 1);
         let cells_per_mach = cells as f64 / (mach[n - 1] - mach[0]);
@@ -45,7 +51,7 @@ impl MachGrid {
                 i as u32
             })
             .collect();
-        Self { mach: mach.into(), cell, cells_per_mach }
+        Self { mach: mach.into(), cell, cells_per_mach, lo, hi, last }
     }
 
     /// A grid from strictly increasing, finite, non-negative Mach numbers.
@@ -72,21 +78,20 @@ impl MachGrid {
     /// with 0 at or beyond either end (so a value there is the end's). NaN gives NaN.
     #[inline(always)]
     pub fn locate(&self, m: f64) -> (usize, f64) {
-        let x = &self.mach;
-        if self.cell.is_empty() {
-            // One point: its value everywhere (a NaN stays a NaN).
+        // At or below the first point, or NaN (which stays a NaN); with one point, every other
+        // Mach number is at or beyond the last.
+        if !(m > self.lo) {
             return (0, if m.is_nan() { m } else { 0.0 });
         }
-        if m <= x[0] {
-            return (0, 0.0);
-        }
-        let n = x.len();
-        if m >= x[n - 1] {
-            return (n - 1, 0.0);
+        if m >= self.hi {
+            return (self.last, 0.0);
         }
         // From the cell's interval, up. A cell's edge may round to just above its true place,
-        // so its interval is also checked from below.
-        let c = (((m - x[0]) * self.cells_per_mach) as usize).min(self.cell.len() - 1);
+        // so its interval is also checked from below. Here lo < m < hi, so there are cells and
+        // (m − lo)·cells_per_mach is in [0, cells] (to rounding): `as u32` floors it as
+        // `as usize` would, in fewer instructions.
+        let x = &self.mach;
+        let c = (((m - self.lo) * self.cells_per_mach) as u32 as usize).min(self.cell.len() - 1);
         let mut i = self.cell[c] as usize;
         while i > 0 && x[i] > m {
             i -= 1;
@@ -103,11 +108,10 @@ impl MachGrid {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MachTable {
     grid: MachGrid,
-    value: Vec<f64>,
-    /// Each interval's slope (value[i+1] − value[i])/(mach[i+1] − mach[i]), and 0 for the last
-    /// point: a lookup then multiplies instead of dividing, which matters on the derivative's
-    /// critical path.
-    slope: Vec<f64>,
+    /// Each point's value and its interval's slope (value[i+1] − value[i])/(mach[i+1] −
+    /// mach[i]), 0 for the last point: a lookup then multiplies instead of dividing, which
+    /// matters on the derivative's critical path, and reads one pair (as [`MachColumns`] do).
+    data: Arc<[[f64; 2]]>,
 }
 
 impl MachTable {
@@ -119,7 +123,7 @@ impl MachTable {
     /// The table with its lookup index (`mach` strictly increasing and finite).
     fn indexed(mach: Vec<f64>, value: Vec<f64>) -> Self {
         let slope = slopes(&mach, &value, 1);
-        Self { grid: MachGrid::indexed(mach), value, slope }
+        Self { grid: MachGrid::indexed(mach), data: value.iter().zip(&slope).map(|(&v, &s)| [v, s]).collect() }
     }
 
     /// A table from strictly increasing, non-negative Mach numbers and finite values.
@@ -141,22 +145,27 @@ impl MachTable {
     #[inline(always)]
     pub fn at(&self, m: f64) -> f64 {
         let (i, dm) = self.grid.locate(m);
-        self.value[i] + dm * self.slope[i]
+        lerp(self.data[i], dm)
+    }
+
+    /// Its values, one a Mach number.
+    fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.data.iter().map(|&[v, _]| v)
     }
 
     /// The largest value in the table.
     pub fn max_value(&self) -> f64 {
-        self.value.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        self.values().fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The same table with every value times `k`.
     pub fn scaled(&self, k: f64) -> Self {
-        Self::indexed(self.grid.mach.to_vec(), self.value.iter().map(|v| v * k).collect())
+        Self::indexed(self.grid.mach.to_vec(), self.values().map(|v| v * k).collect())
     }
 
-    /// Its Mach numbers and values.
-    pub fn points(&self) -> (&[f64], &[f64]) {
-        (&self.grid.mach, &self.value)
+    /// Its Mach numbers.
+    pub fn mach(&self) -> &[f64] {
+        &self.grid.mach
     }
 }
 
@@ -369,7 +378,7 @@ mod tests {
     /// The value by bisection over the whole table, as `at` computed it before its index and
     /// its slopes (with the slope's rounding as `at` has it).
     fn bisected(t: &MachTable, m: f64) -> f64 {
-        let (x, y) = (&t.grid.mach, &t.value);
+        let (x, y) = (&t.grid.mach, t.values().collect::<Vec<f64>>());
         if m <= x[0] {
             return y[0];
         }
