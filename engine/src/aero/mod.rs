@@ -183,10 +183,11 @@ impl Lift {
     }
 
     /// Component `k`'s small-angle slope for a crossflow along x_B (the plane of the
-    /// coefficient tables): its column, times xx of its roll-position matrix for one or two
-    /// fins; zero for body lift, which has no slope at α = 0.
-    fn slope_along_x(&self, k: usize, m: f64) -> (f64, f64) {
-        let (cn, x) = self.surface_at(k, m);
+    /// coefficient tables) in a located row: its column, times xx of its roll-position matrix
+    /// for one or two fins; zero for body lift, which has no slope at α = 0. The row is located
+    /// once for all components (the stability report asks at 12 Mach numbers a run).
+    fn slope_along_x(&self, k: usize, row: &table::Row) -> (f64, f64) {
+        let (cn, x) = (row.get(2 * k), row.get(2 * k + 1));
         match self.kinds[k] {
             LiftKind::Slope => (cn, x),
             LiftKind::BodyLift => (0.0, x),
@@ -201,12 +202,13 @@ impl Lift {
         if let Some(t) = &self.table {
             return Some(t.cp_station_m.at(m, 0.0));
         }
+        let row = self.columns.row(self.columns.locate(m));
         let (mut sum, mut moment) = (0.0, 0.0);
         for k in 0..self.kinds.len() {
             if self.kinds[k] == LiftKind::BodyLift {
                 continue;
             }
-            let (cn, x) = self.slope_along_x(k, m);
+            let (cn, x) = self.slope_along_x(k, &row);
             sum += cn;
             moment += cn * x;
         }
@@ -220,7 +222,8 @@ impl Lift {
             let a = 1e-3;
             return t.cn.at(m, a) / a;
         }
-        (0..self.kinds.len()).map(|k| self.slope_along_x(k, m).0).sum()
+        let row = self.columns.row(self.columns.locate(m));
+        (0..self.kinds.len()).map(|k| self.slope_along_x(k, &row).0).sum()
     }
 }
 
