@@ -341,6 +341,7 @@ impl Earth {
     }
     /// Height, up and gravity at a point of L from one geodetic conversion: the flight's
     /// derivative should call this rather than the three methods apart.
+    #[inline]
     pub fn local(&self, p: &Vec3<Launch>) -> LocalEarth {
         match self.model {
             EarthModel::Flat { g_m_s2 } => LocalEarth {

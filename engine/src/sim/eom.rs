@@ -133,6 +133,21 @@ pub(super) fn quat_of(y: &State) -> Attitude {
     )))
 }
 
+/// q̇ = ½ q ⊗ (0, ω) for the normalized q, as (w, x, y, z) (spec: Equations of motion). Written out in nalgebra's order of the Hamilton product, the products with ω's
+/// zero scalar part included: the same bits as `q * Quaternion::new(0, ω) * 0.5` (dropping
+/// them could flip the sign of an exact zero), without the call nalgebra's product was.
+#[inline(always)]
+fn attitude_rate(q: &nalgebra::Quaternion<f64>, w: &Vec3<Body>) -> [f64; 4] {
+    let (qw, qx, qy, qz) = (q.w, q.i, q.j, q.k);
+    let (wx, wy, wz) = (w.x(), w.y(), w.z());
+    [
+        (qw * 0.0 - qx * wx - qy * wy - qz * wz) * 0.5,
+        (qw * wx + qx * 0.0 + qy * wz - qz * wy) * 0.5,
+        (qw * wy - qx * wz + qy * 0.0 + qz * wx) * 0.5,
+        (qw * wz + qx * wy - qy * wx + qz * 0.0) * 0.5,
+    ]
+}
+
 /// A force term's contribution: a force in body axes and its moment about the nose tip O.
 #[derive(Clone, Copy, Debug)]
 struct Wrench {
@@ -256,8 +271,8 @@ impl Ctx<'_> {
         Ok(Eval { dy, s, rail_force_n })
     }
 
-    /// The derivative at (t, y) into `dy_out` and, with `SAMPLE`, the sample into `s_out`;
-    /// returns the net force along the rail on the pad and the rail (T20·z_B − μ|T20_⊥|, N),
+    /// The derivative at (t, y) into `dy_out` (which holds no derivative after an error) and,
+    /// with `SAMPLE`, the sample into `s_out`; returns the net force along the rail on the pad and the rail (T20·z_B − μ|T20_⊥|, N),
     /// zero otherwise. The inner stages of a step need no sample: without it the compiler drops
     /// what only the sample uses.
     ///
@@ -295,11 +310,10 @@ impl Ctx<'_> {
             let v_rel = v_o - wind;
             let drag = v_rel * (-0.5 * air.density_kg_m3 * self.chutes.cd_s_m2 * v_rel.norm());
             let a = (w_l + drag) * (1.0 / m);
-            let dy = [y[3], y[4], y[5], a.x(), a.y(), a.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-            if !dy.iter().all(|v| v.is_finite()) {
+            *dy_out = [y[3], y[4], y[5], a.x(), a.y(), a.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+            if !dy_out.iter().all(|v| v.is_finite()) {
                 return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
             }
-            *dy_out = dy;
             return Ok(0.0);
         }
         let rot = quat_of(y);
@@ -358,7 +372,9 @@ impl Ctx<'_> {
         let w_l = weight(local.gravity, earth.rotation(), m, v_cm);
         let w_b = rm.apply_inverse(&w_l);
 
-        let mut dy = [0.0; N];
+        // Written in place (a copy of the array cost ~1% of a sweep).
+        let dy = &mut *dy_out;
+        *dy = [0.0; N];
         let aero_b: Vec3<Body>;
         let mut thrust = 0.0;
         let mut a_o_l = Vec3::<Launch>::zeros();
@@ -384,15 +400,14 @@ impl Ctx<'_> {
             let aero = self.aerodynamics(t, v_o_air, v_air_b, w, speed, mach, &air)?;
             aero_b = aero.force;
             let moment_b = aero.moment;
-            let prop = self.propulsion(t, &ms, &rates, air.pressure_pa);
-            thrust = prop.thrust_n;
-            let burning = self.any_burning;
-
             match self.phase {
                 Phase::Free => {
                     let mr = r * m;
                     let i_o = ms.p.i_o;
-                    let (t20, t21) = if burning {
+                    // In a coast every motor term is zero: the motors are not looked at.
+                    let (t20, t21) = if self.any_burning {
+                        let prop = self.propulsion(t, &ms, &rates, air.pressure_pa);
+                        thrust = prop.thrust_n;
                         (
                             -w.cross(&w.cross(&mr)) + w.cross(&prop.t03) + prop.t04 + w_b + aero_b,
                             -w.cross(&i_o.apply(&w))
@@ -419,14 +434,7 @@ impl Ctx<'_> {
                     omega_dot = Vec3::from_raw(wd);
                     let a_o_b = t20 * (1.0 / m) - omega_dot.cross(&r);
                     a_o_l = rm.apply(&a_o_b);
-                    // q̇ = ½ q ⊗ (0, ω), with the normalized q.
-                    let q = rot.q.quaternion();
-                    let wq = nalgebra::Quaternion::new(0.0, w.x(), w.y(), w.z());
-                    let qd = q * wq * 0.5;
-                    dy[6] = qd.w;
-                    dy[7] = qd.i;
-                    dy[8] = qd.j;
-                    dy[9] = qd.k;
+                    [dy[6], dy[7], dy[8], dy[9]] = attitude_rate(rot.q.quaternion(), &w);
                     dy[10] = omega_dot.x();
                     dy[11] = omega_dot.y();
                     dy[12] = omega_dot.z();
@@ -434,6 +442,8 @@ impl Ctx<'_> {
                 Phase::Rail | Phase::Pad => {
                     // With ω = 0, T20 = T04 + W + A; the rail takes the part across the axis
                     // and Coulomb friction μ|T20_⊥| opposes the motion (spec: Phases).
+                    let prop = self.propulsion(t, &ms, &rates, air.pressure_pa);
+                    thrust = prop.thrust_n;
                     let t20 = prop.t04 + w_b + aero_b;
                     let along = t20.z();
                     let across = (t20.x() * t20.x() + t20.y() * t20.y()).sqrt();
@@ -458,7 +468,6 @@ impl Ctx<'_> {
         if !dy.iter().all(|v| v.is_finite()) {
             return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
         }
-        *dy_out = dy;
         if !SAMPLE {
             return Ok(rail_force_n);
         }
