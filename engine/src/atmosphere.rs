@@ -243,8 +243,9 @@ fn isa_layer_at(z: f64) -> usize {
 /// power, a division and a square root at every derivative evaluation (the power cost 12 % of
 /// a flight), and taken in geometric height they also spare the division to geopotential
 /// height, which lay on its critical path.
-fn isa_cells() -> &'static [IsaCell] {
-    static CELLS: std::sync::OnceLock<Vec<IsaCell>> = std::sync::OnceLock::new();
+fn isa_cells() -> &'static [IsaCell; ISA_CELLS] {
+    // A fixed-size array: an index clamped below ISA_CELLS needs no bounds check.
+    static CELLS: std::sync::OnceLock<Box<[IsaCell; ISA_CELLS]>> = std::sync::OnceLock::new();
     CELLS.get_or_init(|| {
         // The layer bases in geometric height, z_b = r₀H_b/(r₀ − H_b) (US1976 eq. 18 inverted).
         let bases: Vec<f64> = ISA_BASE_H_M[1..7].iter().map(|h| R0_M * h / (R0_M - h)).collect();
@@ -264,7 +265,10 @@ fn isa_cells() -> &'static [IsaCell] {
                     }
                 }
             })
-            .collect()
+            .collect::<Vec<_>>()
+            .into_boxed_slice()
+            .try_into()
+            .unwrap_or_else(|_| unreachable!("ISA_CELLS cells were built"))
     })
 }
 
@@ -280,7 +284,8 @@ fn estrin(a: &[f64; 6], t: f64) -> f64 {
 #[inline]
 fn isa_piece_at(z: f64) -> (&'static IsaPiece, f64) {
     let x = (z - ISA_CELL_LO_M) * (1.0 / ISA_CELL_M);
-    let cell = &isa_cells()[(x.max(0.0) as usize).min(ISA_CELLS - 1)];
+    // `as` saturates: below the first node (and NaN) it gives cell 0.
+    let cell = &isa_cells()[(x as usize).min(ISA_CELLS - 1)];
     let piece = if z >= cell.split_m { &cell.above } else { &cell.below };
     (piece, (z - piece.z0_m) * piece.inv_width)
 }

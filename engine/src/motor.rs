@@ -158,7 +158,23 @@ impl ThrustCurve {
         if !(0.0..=self.burn_time_s()).contains(&t_s) {
             return 0.0;
         }
-        let i = self.interval(t_s);
+        self.thrust_in(self.interval(t_s), t_s)
+    }
+
+    /// `thrust_n` with a flight's cursor into the knots (`crate::cursor`): the same value, the
+    /// interval searched from the last one found.
+    #[inline]
+    pub(crate) fn thrust_n_from(&self, t_s: f64, cursor: &Cursor) -> f64 {
+        if !(0.0..=self.burn_time_s()).contains(&t_s) {
+            return 0.0;
+        }
+        // `segment` is `interval`'s clamp(#{t_k ≤ t}, 1, n − 1) − 1 (n ≥ 2 knots).
+        self.thrust_in(crate::cursor::segment(&self.t_s, t_s, cursor), t_s)
+    }
+
+    /// The linear curve in knot interval `i` at `t_s`.
+    #[inline]
+    fn thrust_in(&self, i: usize, t_s: f64) -> f64 {
         let (t0, t1) = (self.t_s[i], self.t_s[i + 1]);
         let w = (t_s - t0) / (t1 - t0);
         self.f_n[i] + w * (self.f_n[i + 1] - self.f_n[i])
@@ -953,8 +969,9 @@ impl Motor {
     /// the one-sided limit inside the burn at either end, pressure correction included (spec:
     /// "Motors at the ends of an interval"), so the last stage of the step that ends at burnout
     /// sees the burning motor.
-    pub fn thrust_while_burning_n(&self, t_s: f64, p_pa: f64) -> f64 {
-        let f = self.curve.thrust_n(t_s.clamp(0.0, self.burn_time_s()));
+    /// `cursor` is the flight's into the thrust curve's knots (`crate::cursor`).
+    pub fn thrust_while_burning_n(&self, t_s: f64, p_pa: f64, cursor: &Cursor) -> f64 {
+        let f = self.curve.thrust_n_from(t_s.clamp(0.0, self.burn_time_s()), cursor);
         match self.reference_pressure_pa {
             Some(p_ref) => (f + (p_ref - p_pa) * self.nozzle_exit_area_m2()).max(0.0),
             None => f,

@@ -60,19 +60,25 @@ pub(super) struct Ctx<'a> {
 }
 
 /// Where the last lookup in each of a flight's tables landed: the table atmosphere, the wind
-/// table and each motor's tabulated propellant. Hints only: every lookup gives the binary
-/// search's segment whatever they hold.
+/// table, each motor's tabulated propellant and each motor's thrust curve. Hints only: every
+/// lookup gives the binary search's segment whatever they hold.
 #[derive(Debug, Default)]
 pub(super) struct Cursors {
     pub(super) air: Cursor,
     pub(super) wind: Cursor,
     pub(super) propellant: Vec<Cursor>,
+    pub(super) thrust: Vec<Cursor>,
 }
 
 impl Cursors {
     /// Cursors for a vehicle of `motors` motors.
     pub(super) fn new(motors: usize) -> Self {
-        Self { air: Cursor::new(), wind: Cursor::new(), propellant: vec![Cursor::new(); motors] }
+        Self {
+            air: Cursor::new(),
+            wind: Cursor::new(),
+            propellant: vec![Cursor::new(); motors],
+            thrust: vec![Cursor::new(); motors],
+        }
     }
 }
 
@@ -197,7 +203,7 @@ impl Ctx<'_> {
             if !self.burning[k] {
                 continue;
             }
-            let tk = mm.motor.thrust_while_burning_n(motor_time(mm, t, true), pressure_pa);
+            let tk = mm.motor.thrust_while_burning_n(motor_time(mm, t, true), pressure_pa, &self.cursors.thrust[k]);
             thrust += tk;
             let n = mm.nozzle();
             m_t += n.cross(&Vec3::new(0.0, 0.0, tk));
