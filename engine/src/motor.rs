@@ -1285,6 +1285,24 @@ mod tests {
         assert_eq!(c.burn_time_s(), 3.0);
     }
 
+    /// The thrust read through a cursor is `thrust_n`'s, bit for bit, at and around every knot,
+    /// beyond both ends and at NaN, walking forwards, backwards and jumping (the cursor changes
+    /// the cost of the lookup only).
+    #[test]
+    fn regress_thrust_through_a_cursor_is_thrust_n() {
+        let c = ThrustCurve::new(vec![(0.0, 3.0), (0.2, 50.0), (0.7, 40.0), (0.7 + 1e-5, 38.0), (1.5, 0.0)]).unwrap();
+        let mut ts: Vec<f64> = vec![f64::NAN, -1.0, 0.0, 1.5, 9.0];
+        for &k in c.knots_s() {
+            ts.extend([k, k.next_down(), k.next_up()]);
+        }
+        ts.extend((0..=60).map(|i| 1.6 * f64::from(i) / 60.0 - 0.05));
+        let reversed: Vec<f64> = ts.iter().rev().copied().collect();
+        let cursor = Cursor::new();
+        for &t in ts.iter().chain(&reversed) {
+            assert_eq!(c.thrust_n_from(t, &cursor).to_bits(), c.thrust_n(t).to_bits(), "t = {t}");
+        }
+    }
+
     /// The impulse is the integral of the thrust: its centred difference quotient returns the
     /// thrust to rounding (the curve is linear, so the quotient's truncation error is zero).
     #[test]

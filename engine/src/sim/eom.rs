@@ -154,6 +154,16 @@ fn attitude_rate(q: &nalgebra::Quaternion<f64>, w: &Vec3<Body>) -> [f64; 4] {
     ]
 }
 
+/// Whether every component is finite, by one test: x − x is 0 for a finite x and NaN for an
+/// infinity or a NaN, so the sum of the differences is 0 exactly when all are finite (a test
+/// and a branch for each component were 3% of a derivative; 0·x in place of x − x measured
+/// 0.1% slower).
+#[inline(always)]
+#[allow(clippy::eq_op, reason = "x − x is the finiteness test")]
+fn all_finite(v: &State) -> bool {
+    v.iter().fold(0.0, |acc, &x| acc + (x - x)) == 0.0
+}
+
 /// A force term's contribution: a force in body axes and its moment about the nose tip O.
 #[derive(Clone, Copy, Debug)]
 struct Wrench {
@@ -317,7 +327,7 @@ impl Ctx<'_> {
             let drag = v_rel * (-0.5 * air.density_kg_m3 * self.chutes.cd_s_m2 * v_rel.norm());
             let a = (w_l + drag) * (1.0 / m);
             *dy_out = [y[3], y[4], y[5], a.x(), a.y(), a.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-            if !dy_out.iter().all(|v| v.is_finite()) {
+            if !all_finite(dy_out) {
                 return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
             }
             return Ok(0.0);
@@ -471,7 +481,7 @@ impl Ctx<'_> {
             }
         }
 
-        if !dy.iter().all(|v| v.is_finite()) {
+        if !all_finite(dy) {
             return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
         }
         if !SAMPLE {
