@@ -1,5 +1,6 @@
 //! A hinted segment search for the tables a flight reads at every derivative evaluation (the
-//! table atmosphere and wind against height, a tabulated propellant against time): a flight
+//! table atmosphere and wind against height, a tabulated propellant and a thrust curve against
+//! time): a flight
 //! moves through them monotonically, a step or none at a time, so the segment of the last
 //! lookup is nearly always the next one's. The hint is checked before it is used and a miss
 //! falls back to the binary search, so the segment found is the search's whatever the hint:
