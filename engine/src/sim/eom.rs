@@ -139,8 +139,9 @@ pub(super) fn quat_of(y: &State) -> Attitude {
     )))
 }
 
-/// q̇ = ½ q ⊗ (0, ω) for the normalized q, as (w, x, y, z) (spec: Equations of motion). Written out in nalgebra's order of the Hamilton product, the products with ω's
-/// zero scalar part included: the same bits as `q * Quaternion::new(0, ω) * 0.5` (dropping
+/// q̇ = ½ q ⊗ (0, ω) for the normalized q, as (w, x, y, z) (spec: Equations of motion).
+/// Written out in nalgebra's order of the Hamilton product, the products with ω's zero scalar
+/// part included: the same bits as `q * Quaternion::new(0, ω) * 0.5` (dropping
 /// them could flip the sign of an exact zero), without the call nalgebra's product was.
 #[inline(always)]
 fn attitude_rate(q: &nalgebra::Quaternion<f64>, w: &Vec3<Body>) -> [f64; 4] {
@@ -288,8 +289,8 @@ impl Ctx<'_> {
     }
 
     /// The derivative at (t, y) into `dy_out` (which holds no derivative after an error) and,
-    /// with `SAMPLE`, the sample into `s_out`; returns the net force along the rail on the pad and the rail (T20·z_B − μ|T20_⊥|, N),
-    /// zero otherwise. The inner stages of a step need no sample: without it the compiler drops
+    /// with `SAMPLE`, the sample into `s_out`; returns the net force along the rail on the pad
+    /// and the rail (T20·z_B − μ|T20_⊥|, N), zero otherwise. The inner stages of a step need no sample: without it the compiler drops
     /// what only the sample uses.
     ///
     /// The equations are the sum of their force terms (spec: T20, T21): the weight, the
