@@ -13,6 +13,11 @@ For every case of a cases folder in the RocketPy cases' format and every variant
   flight's first build are not counted, the median of `--hpr-repeats` such pairs. The
   evaluations and steps are `hpr fly`'s summary.
 
+With `--drag computed`, hpr flies each case on its own aerodynamics instead (no declared drag,
+the computed normal force: `hpr-validate rocketpy --drag computed --dump-flights`), variant
+`computed_<environment>`, beside RocketPy's flight of the shipped drag on the same environment
+(`a_<environment>`): the two codes then fly different drag, the point of computing it.
+
 Prints one JSON line per case and variant:
 {"case", "variant", "rocketpy_ms", "hpr_ms", "ratio", "hpr_evaluations", "hpr_steps", ...}
 and a case either code cannot fly as {"case", "variant", "error": {...}}. Outside CI: a RocketPy
@@ -116,6 +121,8 @@ def main():
     ap.add_argument("--venv", default=os.path.join(REPO, "target", "rocketpy-venv"))
     ap.add_argument("--hpr", help="the hpr binary (default: build it)")
     ap.add_argument("--hpr-validate", help="the hpr-validate binary (default: build it)")
+    ap.add_argument("--drag", choices=["declared", "computed"], default="declared",
+                    help="hpr on the case's declared drag (default) or on its own computed aerodynamics")
     args = ap.parse_args()
 
     py = ensure_venv(args.venv)
@@ -125,15 +132,22 @@ def main():
         dump = os.path.join(tmp, "flights")
         os.makedirs(dump)
         # The converter writes every case it can convert; the others are missing from `dump`.
-        conv = subprocess.run([validate, "rocketpy", "--cases", args.cases, "--dump-flights", dump, "--json"],
-                              capture_output=True, text=True)
+        computed = args.drag == "computed"
+        conv = subprocess.run([validate, "rocketpy", "--cases", args.cases, "--dump-flights", dump, "--json"]
+                              + (["--drag", "computed"] if computed else []), capture_output=True, text=True)
         for inputs in sorted(glob.glob(os.path.join(args.cases, "*_inputs.json"))):
             name, vs = variants(inputs)
+            if computed:
+                # RocketPy's side is the shipped drag (`a`) on each environment hpr flies.
+                vs = [v for v in vs if v.startswith("a_")]
             for v in vs:
-                if only and v not in only:
+                hv = "computed_" + v[len("a_"):] if computed else v
+                if only and hv not in only:
                     continue
-                out = {"case": name, "variant": v}
-                flight_path = os.path.join(dump, f"{name}_{v}.flight.json")
+                out = {"case": name, "variant": hv}
+                if computed:
+                    out["rocketpy_variant"] = v
+                flight_path = os.path.join(dump, f"{name}_{hv}.flight.json")
                 if not os.path.exists(flight_path):
                     out["error"] = {"side": "hpr", "reason": "hpr-validate did not convert this case and variant",
                                     "converter": conv.stderr.strip()[-400:]}

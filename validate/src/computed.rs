@@ -55,8 +55,9 @@ fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
 }
 
 /// Every case and environment of `dir` flown on hpr's computed aerodynamics, and a failure line
-/// for each that cannot be.
-pub fn run(dir: &Path) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
+/// for each that cannot be. With `dump`, each flight flown is written there as
+/// `<case>_computed_<env>.flight.json` (what `hpr fly` reads: the side-by-side timing flies it).
+pub fn run(dir: &Path, dump: Option<&Path>) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
     let measured = if dir.join(crate::real::MEASURED_FILE).exists() { crate::real::measured(dir)? } else { Vec::new() };
     let mut rows = Vec::new();
     let mut failures = Vec::new();
@@ -75,9 +76,13 @@ pub fn run(dir: &Path) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
                 aero.power_off_drag = None;
                 aero.power_on_drag = None;
                 aero.normal_force = NormalForceSpec::Computed;
-                crate::measure::fly(&converted)?
+                let apogee = crate::measure::fly(&converted)?
                     .apogee_agl_m
-                    .ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })
+                    .ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })?;
+                if let Some(d) = dump {
+                    crate::write_flight(d, &name, &format!("computed_{env}"), &converted.flight)?;
+                }
+                Ok(apogee)
             });
             match flown {
                 Ok(apogee) => rows.push(Row {

@@ -21,6 +21,7 @@ pub mod sources;
 
 use std::path::{Path, PathBuf};
 
+use serde::Serialize;
 use serde_json::Value;
 
 /// Why a comparison could not be made.
@@ -225,6 +226,19 @@ pub fn run_dir_dumping(dir: &Path, dump: Option<&Path>) -> Result<Vec<report::Co
     }
 }
 
+/// Writes a converted flight to `dir` as `<case>_<variant>.flight.json`, the JSON `hpr fly` reads.
+pub(crate) fn write_flight(
+    dir: &Path,
+    case: &str,
+    variant: &str,
+    flight: &impl Serialize,
+) -> Result<(), ValidateError> {
+    let path = dir.join(format!("{case}_{variant}.flight.json"));
+    let write_err = |reason: String| ValidateError::Read { path: path.display().to_string(), reason };
+    let json = serde_json::to_string_pretty(flight).map_err(|e| write_err(e.to_string()))?;
+    std::fs::write(&path, json + "\n").map_err(|e| write_err(format!("cannot write: {e}")))
+}
+
 /// Every comparison that can be made of the cases in `dir`, and a failure line for each case or
 /// variant that cannot (a field with no hpr form, a file missing, a flight that fails), so that
 /// one bad case does not stop the others.
@@ -245,10 +259,7 @@ pub fn run_report(dir: &Path, dump: Option<&Path>) -> Result<Run, ValidateError>
                 }
             };
             if let Some(d) = dump {
-                let path = d.join(format!("{}_{}.flight.json", case.name, v.variant));
-                let write_err = |reason: String| ValidateError::Read { path: path.display().to_string(), reason };
-                let json = serde_json::to_string_pretty(&converted.flight).map_err(|e| write_err(e.to_string()))?;
-                std::fs::write(&path, json + "\n").map_err(|e| write_err(format!("cannot write: {e}")))?;
+                write_flight(d, &case.name, &v.variant, &converted.flight)?;
             }
             out.push(c);
         }

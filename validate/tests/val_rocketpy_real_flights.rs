@@ -351,10 +351,17 @@ fn val_real_flights_fly_on_computed_drag() {
 /// differ by the body lift and the fins at their own roll positions, which a stable rocket flying
 /// at small angles feels only through its weathercocking: the apogees agree within 0.2 %
 /// (measured at most 0.087 %, NDRT 2020). The measured errors are held to the same 15 % as there
-/// (argued above). The binary prints one table line per row.
+/// (argued above). The binary prints one table line per row, and with `--dump-flights` writes
+/// each row's flight (what `side_by_side.py --drag computed` times), with no declared drag and
+/// the computed normal force. Read back and flown, each gives its row's apogee within 1e-7: not
+/// bit for bit, as serde_json's default float parser (without `float_roundtrip`) may read a
+/// number an ulp away from the one written (1.3208499999999999 reads back as 1.32085), and a
+/// flight's adaptive steps carry a perturbation that small up to the scale of the 1e-8
+/// tolerance (measured: 1.7e-9 on Astra `real`, 3.1e-8 on Camoes `real`, 0 on the other 14),
+/// while the same case on its shipped drag is 0.86 % or more away (docs/real-flights.md).
 #[test]
 fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
-    let (rows, failures) = hpr_validate::computed::run(&cases_dir()).expect("the folder reads");
+    let (rows, failures) = hpr_validate::computed::run(&cases_dir(), None).expect("the folder reads");
     assert!(failures.is_empty(), "{failures:?}");
     let (real_rows, _) = real::run(&cases_dir(), &[DragSource::Computed]).expect("the report runs");
     let measured = real::measured(&cases_dir()).expect("measured");
@@ -374,13 +381,31 @@ fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
         let e = r.vs_measured_pct().expect("every case here was measured");
         assert!(e.abs() < 15.0, "{} {}: {e:+.2}%", r.case, r.environment);
     }
+    let dump = std::env::temp_dir().join(format!("hpr-validate-computed-dump-{}", std::process::id()));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"))
         .args(["rocketpy", "--cases"])
         .arg(cases_dir())
-        .args(["--drag", "computed"])
+        .args(["--drag", "computed", "--dump-flights"])
+        .arg(&dump)
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| case")).count(), rows.len(), "{text}");
+    assert_eq!(std::fs::read_dir(&dump).unwrap().count(), rows.len(), "one file a row");
+    for r in &rows {
+        let path = dump.join(format!("{}_computed_{}.flight.json", r.case, r.environment));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let flight: hpr_service::wire::Flight = serde_json::from_str(&text).unwrap();
+        let aero = &flight.rocket.aerodynamics;
+        assert!(aero.power_off_drag.is_none() && aero.power_on_drag.is_none(), "{}: a declared drag", path.display());
+        assert_eq!(aero.normal_force, hpr_service::wire::NormalForceSpec::Computed);
+        let mut converted = case(&r.case).convert(DragVariant::A, &r.environment).expect("converts");
+        converted.flight = flight;
+        let apogee = hpr_validate::measure::fly(&converted).expect("flies").apogee_agl_m.expect("an apogee");
+        let d = apogee / r.hpr_computed_apogee_m_agl - 1.0;
+        eprintln!("{}: read back, apogee {d:e}", path.display());
+        assert!(d.abs() < 1e-7, "{}: {d:e}", path.display());
+    }
+    std::fs::remove_dir_all(&dump).unwrap();
 }
