@@ -99,3 +99,38 @@ fn regress_rocketpy_model_refuses_tube_fins() {
     let e = build_err(v);
     assert!(e.starts_with("rocket.components[11]: tube fins"), "{e}");
 }
+
+/// A number is read as the double nearest to it, as Rust's own literals are, so the text
+/// serde_json writes for a double reads back to that double, 17 significant digits included
+/// (decision 0039): a flight written out (`--dump-flights`, a saved request) flies as it was.
+/// Without `float_roundtrip` serde_json's parser read 1.3208499999999999 as 1.32085, a double
+/// away (seen in a dumped Astra flight). Checked on named values, through a flight document and
+/// its `Value` (a sweep parses to one first), and on 200,000 doubles spread over every exponent.
+#[test]
+fn regress_numbers_read_correctly_rounded() {
+    for x in [1.3208499999999999_f64, 0.9835499999999999, 100000.00000000001, 130.65331632653061] {
+        let text = serde_json::to_string(&x).unwrap();
+        assert_eq!(serde_json::from_str::<f64>(&text).unwrap(), x, "{text}");
+        let mut v = example();
+        v["rocket"]["components"][0]["station_m"] = json!(x);
+        let doc = serde_json::to_string(&v).unwrap();
+        let back: Value = serde_json::from_str(&doc).unwrap();
+        assert_eq!(back["rocket"]["components"][0]["station_m"].as_f64(), Some(x), "{text} in a Value");
+        let f: Flight = serde_json::from_str(&doc).expect("parses");
+        let again = serde_json::to_value(&f).unwrap();
+        assert_eq!(again["rocket"]["components"][0]["station_m"].as_f64(), Some(x), "{text} in a Flight");
+    }
+    // A 64-bit linear congruential generator's bits (Knuth's MMIX constants), every finite double.
+    let mut s: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut n = 0;
+    while n < 200_000 {
+        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        let x = f64::from_bits(s);
+        if !x.is_finite() {
+            continue;
+        }
+        let text = serde_json::to_string(&x).unwrap();
+        assert_eq!(serde_json::from_str::<f64>(&text).unwrap().to_bits(), x.to_bits(), "{text}");
+        n += 1;
+    }
+}

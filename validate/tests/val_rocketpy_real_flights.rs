@@ -353,12 +353,10 @@ fn val_real_flights_fly_on_computed_drag() {
 /// (measured at most 0.087 %, NDRT 2020). The measured errors are held to the same 15 % as there
 /// (argued above). The binary prints one table line per row, and with `--dump-flights` writes
 /// each row's flight (what `side_by_side.py --drag computed` times), with no declared drag and
-/// the computed normal force. Read back and flown, each gives its row's apogee within 1e-7: not
-/// bit for bit, as serde_json's default float parser (without `float_roundtrip`) may read a
-/// number an ulp away from the one written (1.3208499999999999 reads back as 1.32085), and a
-/// flight's adaptive steps carry a perturbation that small up to the scale of the 1e-8
-/// tolerance (measured: 1.7e-9 on Astra `real`, 3.1e-8 on Camoes `real`, 0 on the other 14),
-/// while the same case on its shipped drag is 0.86 % or more away (docs/real-flights.md).
+/// the computed normal force. Read back and flown, each gives its row's apogee bit for bit: the
+/// numbers are written in their shortest exact form and read correctly rounded (decision 0039;
+/// with serde_json's default parser 1.3208499999999999 read back as 1.32085, and Camoes `real`
+/// flew 3.1e-8 higher).
 #[test]
 fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
     let (rows, failures) = hpr_validate::computed::run(&cases_dir(), None).expect("the folder reads");
@@ -402,10 +400,8 @@ fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
         assert_eq!(aero.normal_force, hpr_service::wire::NormalForceSpec::Computed);
         let mut converted = case(&r.case).convert(DragVariant::A, &r.environment).expect("converts");
         converted.flight = flight;
-        let apogee = hpr_validate::measure::fly(&converted).expect("flies").apogee_agl_m.expect("an apogee");
-        let d = apogee / r.hpr_computed_apogee_m_agl - 1.0;
-        eprintln!("{}: read back, apogee {d:e}", path.display());
-        assert!(d.abs() < 1e-7, "{}: {d:e}", path.display());
+        let apogee = hpr_validate::measure::fly(&converted).expect("flies").apogee_agl_m;
+        assert_eq!(apogee, Some(r.hpr_computed_apogee_m_agl), "{}", path.display());
     }
     std::fs::remove_dir_all(&dump).unwrap();
 }
