@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Instructions per flight and per derivative evaluation, by callgrind, unaffected by the load.
 
-For each flight JSON given (the files `hpr-validate rocketpy --dump-flights` writes), at the
+For each flight JSON given (the files `hpr-validate convert` writes), at the
 single flight's tolerance (1e-8, `--tolerance` to change): callgrind counts the instructions of
 `hpr sweep --threads 1` over `--runs` undispersed runs and over one run; the flight's cost is
 the difference over the extra runs, as `side_by_side.py` takes its time, so that the process's

@@ -7,14 +7,14 @@ For every case of a cases folder in the RocketPy cases' format and every variant
 - RocketPy: `rocketpy_case.py` builds the rocket from the case's normalized inputs in a virtual
   environment with `rocketpy==1.13.0` (created here when missing) and times `Flight(...)`,
   rocket construction excluded, the median of `--repeats` flights;
-- hpr: `hpr-validate rocketpy --dump-flights` converts the same case, and `hpr sweep --threads 1`
+- hpr: `hpr-validate convert` converts the same case, and `hpr sweep --threads 1`
   flies `--hpr-runs` undispersed runs of it at the single flight's tolerance (1e-8) and one run;
   the time per flight is the difference over the extra runs, so that the process's start and the
   flight's first build are not counted, the median of `--hpr-repeats` such pairs. The
   evaluations and steps are `hpr fly`'s summary.
 
 With `--drag computed`, hpr flies each case on its own aerodynamics instead (no declared drag,
-the computed normal force: `hpr-validate rocketpy --drag computed --dump-flights`), variant
+the computed normal force: `hpr-validate convert --drag computed`), variant
 `computed_<environment>`, beside RocketPy's flight of the shipped drag on the same environment
 (`a_<environment>`): the two codes then fly different drag, the point of computing it.
 
@@ -131,10 +131,11 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         dump = os.path.join(tmp, "flights")
         os.makedirs(dump)
-        # The converter writes every case it can convert; the others are missing from `dump`.
+        # The converter writes every flight it can convert, whether or not RocketPy's results
+        # are in the folder; the others are missing from `dump`, and its stderr says why.
         computed = args.drag == "computed"
-        conv = subprocess.run([validate, "rocketpy", "--cases", args.cases, "--dump-flights", dump, "--json"]
-                              + (["--drag", "computed"] if computed else []), capture_output=True, text=True)
+        conv = subprocess.run([validate, "convert", "--cases", args.cases, "--out", dump, "--drag", args.drag],
+                              capture_output=True, text=True)
         for inputs in sorted(glob.glob(os.path.join(args.cases, "*_inputs.json"))):
             name, vs = variants(inputs)
             if computed:

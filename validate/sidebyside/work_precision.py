@@ -4,7 +4,7 @@
 For every case of a cases folder in the RocketPy cases' format, one variant (default `a_calm`,
 the example's own drag in still air):
 
-- hpr: `hpr-validate rocketpy --dump-flights` converts the case; `hpr fly --format summary`
+- hpr: `hpr-validate convert` converts the case; `hpr fly --format summary`
   gives the apogee and landing point at Dormand–Prince 5(4) tolerances 1e-4 to 1e-10 and at
   RK4 steps of 20 to 1 ms, against a 1e-12 Dormand–Prince reference; `hpr sweep --threads 1`
   times each setting as `side_by_side.py` does (the difference of a long and a one-run sweep);
@@ -205,8 +205,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         dump = os.path.join(tmp, "flights")
         os.makedirs(dump)
-        subprocess.run([validate, "rocketpy", "--cases", a.cases, "--dump-flights", dump, "--json"],
-                       capture_output=True, text=True)
+        subprocess.run([validate, "convert", "--cases", a.cases, "--out", dump], capture_output=True, text=True)
         for inputs in sorted(glob.glob(os.path.join(a.cases, "*_inputs.json"))):
             name, vs = sbs.variants(inputs)
             if a.variant not in vs:

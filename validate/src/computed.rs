@@ -13,7 +13,7 @@ use hpr_service::wire::NormalForceSpec;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::rocketpy::{Case, DragVariant};
+use crate::rocketpy::{Converted, DragVariant};
 use crate::{Failure, ValidateError};
 
 /// One case and environment.
@@ -49,6 +49,15 @@ impl Row {
     }
 }
 
+/// The converted flight with its declared drag taken away and the computed normal force, so that
+/// hpr computes both from the geometry the converter built.
+pub fn on_computed_aerodynamics(converted: &mut Converted) {
+    let aero = &mut converted.flight.rocket.aerodynamics;
+    aero.power_off_drag = None;
+    aero.power_on_drag = None;
+    aero.normal_force = NormalForceSpec::Computed;
+}
+
 fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
     let text = std::fs::read_to_string(dir.join(format!("{case}_a_{env}.json"))).ok()?;
     serde_json::from_str::<Value>(&text).ok()?.get("apogee_m_agl")?.as_f64()
@@ -60,27 +69,17 @@ fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
 pub fn run(dir: &Path, dump: Option<&Path>) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
     let measured = if dir.join(crate::real::MEASURED_FILE).exists() { crate::real::measured(dir)? } else { Vec::new() };
     let mut rows = Vec::new();
-    let mut failures = Vec::new();
-    for path in crate::input_files(dir)? {
-        let name = crate::case_name(&path);
-        let case = match Case::load(&path) {
-            Ok(c) => c,
-            Err(e) => {
-                failures.push(Failure { case: name, variant: None, reason: e.to_string() });
-                continue;
-            }
-        };
+    let (cases, mut failures) = crate::load_cases(dir)?;
+    for case in &cases {
+        let name = &case.name;
         for env in case.environment_keys() {
             let flown = case.convert(DragVariant::A, &env).and_then(|mut converted| {
-                let aero = &mut converted.flight.rocket.aerodynamics;
-                aero.power_off_drag = None;
-                aero.power_on_drag = None;
-                aero.normal_force = NormalForceSpec::Computed;
+                on_computed_aerodynamics(&mut converted);
                 let apogee = crate::measure::fly(&converted)?
                     .apogee_agl_m
                     .ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })?;
                 if let Some(d) = dump {
-                    crate::write_flight(d, &name, &format!("computed_{env}"), &converted.flight)?;
+                    crate::write_flight(d, name, &format!("computed_{env}"), &converted.flight)?;
                 }
                 Ok(apogee)
             });
@@ -89,8 +88,8 @@ pub fn run(dir: &Path, dump: Option<&Path>) -> Result<(Vec<Row>, Vec<Failure>), 
                     case: name.clone(),
                     environment: env.clone(),
                     hpr_computed_apogee_m_agl: apogee,
-                    rocketpy_shipped_apogee_m_agl: rocketpy_apogee(dir, &name, &env),
-                    measured_apogee_m_agl: measured.iter().find(|(c, _)| *c == name).map(|x| x.1),
+                    rocketpy_shipped_apogee_m_agl: rocketpy_apogee(dir, name, &env),
+                    measured_apogee_m_agl: measured.iter().find(|(c, _)| c == name).map(|x| x.1),
                 }),
                 Err(e) => failures.push(Failure {
                     case: name.clone(),

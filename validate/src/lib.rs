@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod computed;
+pub mod convert;
 pub mod measure;
 pub mod openrocket;
 pub mod openrocket_compare;
@@ -119,6 +120,20 @@ pub fn input_files(dir: &Path) -> Result<Vec<PathBuf>, ValidateError> {
         .collect();
     names.sort();
     Ok(names.into_iter().map(|n| dir.join(n)).collect())
+}
+
+/// Every `<case>_inputs.json` of `dir` that reads, in name order, and a failure naming each that
+/// does not, so that one bad case does not stop the others.
+pub(crate) fn load_cases(dir: &Path) -> Result<(Vec<rocketpy::Case>, Vec<Failure>), ValidateError> {
+    let mut cases = Vec::new();
+    let mut failures = Vec::new();
+    for path in input_files(dir)? {
+        match rocketpy::Case::load(&path) {
+            Ok(c) => cases.push(c),
+            Err(e) => failures.push(Failure { case: case_name(&path), variant: None, reason: e.to_string() }),
+        }
+    }
+    Ok((cases, failures))
 }
 
 /// The case name of an inputs file (`calisto` for `calisto_inputs.json`).

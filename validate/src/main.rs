@@ -18,6 +18,11 @@
 //! apogee beside RocketPy's and the measured one for every case with a measured apogee
 //! (`docs/real-flights.md`).
 //!
+//! `hpr-validate convert --cases DIR --out OUT [--drag computed]` writes every flight the cases
+//! in DIR describe (each drag variant, or hpr's computed aerodynamics, on each environment) to
+//! OUT as `<case>_<variant>.flight.json` without flying them: RocketPy's results need not be
+//! there (`side_by_side.py` flies them beside RocketPy on any folder of cases).
+//!
 //! `hpr-validate openrocket --cases DIR [--json | --markdown]` builds every OpenRocket design in
 //! DIR/aero, puts hpr's coefficients beside OpenRocket's at every row of its table and flies its
 //! calm flight (motors from DIR/motors); the exit code is 1 when a bar of issue 10 fails.
@@ -29,7 +34,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use hpr_validate::real::{self, DragSource};
-use hpr_validate::{openrocket_report, report};
+use hpr_validate::{convert, openrocket_report, report};
 
 #[derive(Parser)]
 #[command(name = "hpr-validate", about = "Whole flights of hpr against reference codes")]
@@ -85,6 +90,19 @@ enum Command {
         /// Also fly hpr on its own drag computed from the geometry (`"drag": "computed"` rows).
         #[arg(long)]
         computed_drag: bool,
+    },
+    /// Convert every case of a folder to the flights it describes and write them, without flying.
+    Convert {
+        /// The directory of `<case>_inputs.json` (RocketPy's results need not be beside them).
+        #[arg(long)]
+        cases: PathBuf,
+        /// Where to write each flight as `<case>_<variant>.flight.json` (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// `declared`: every drag variant the inputs declare (`<drag>_<env>`); `computed`: hpr's
+        /// own aerodynamics in place of the declared drag (`computed_<env>`).
+        #[arg(long, value_enum, default_value_t = DragChoice::Declared)]
+        drag: DragChoice,
     },
     /// Compare hpr with OpenRocket 23.09 on its example designs: coefficients and calm flights.
     Openrocket {
@@ -187,6 +205,33 @@ fn run(cli: Cli) -> anyhow::Result<bool> {
             }
             out.flush()?;
             anyhow::ensure!(failures.is_empty(), "{} cases could not be flown", failures.len());
+            Ok(true)
+        }
+        Command::Convert { cases, out, drag } => {
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let drag = match drag {
+                DragChoice::Declared => convert::Drag::Declared,
+                DragChoice::Computed => convert::Drag::Computed,
+            };
+            let (written, failures) = convert::run(&cases, drag, &out)
+                .with_context(|| format!("converting the cases in {}", cases.display()))?;
+            anyhow::ensure!(
+                !written.is_empty() || !failures.is_empty(),
+                "no <case>_inputs.json in {}",
+                cases.display()
+            );
+            let mut stdout = std::io::stdout().lock();
+            for w in &written {
+                writeln!(stdout, "{}", out.join(format!("{w}.flight.json")).display())?;
+            }
+            stdout.flush()?;
+            for f in &failures {
+                match &f.variant {
+                    Some(v) => eprintln!("{} {v}: not converted: {}", f.case, f.reason),
+                    None => eprintln!("{}: not converted: {}", f.case, f.reason),
+                }
+            }
+            anyhow::ensure!(failures.is_empty(), "{} cases or variants could not be converted", failures.len());
             Ok(true)
         }
         Command::Openrocket { cases, json, markdown } => {

@@ -174,6 +174,11 @@ impl Case {
         self.inputs["environments"].as_object().map(|o| o.keys().cloned().collect()).unwrap_or_default()
     }
 
+    /// The drag variant keys the case defines (`a`, `b`, …), known to hpr or not.
+    pub fn drag_keys(&self) -> Vec<String> {
+        self.inputs["drag_variants"].as_object().map(|o| o.keys().cloned().collect()).unwrap_or_default()
+    }
+
     /// Converts the case for one drag variant and one environment.
     pub fn convert(&self, drag: DragVariant, environment: &str) -> Result<Converted, ValidateError> {
         let doc = &self.inputs;

@@ -293,3 +293,101 @@ fn val_rocketpy_unstated_fin_section_and_buttons_are_openrockets_defaults() {
         .iter()
         .any(|s| !s["airfoil"].is_null()));
 }
+
+/// `hpr-validate convert` on a folder it has never seen: Calisto's inputs renamed, with a wind
+/// from the south it was never given and no RocketPy results beside them, a case whose drag
+/// variant hpr does not know, and one whose inputs are not JSON. Every flight the readable
+/// inputs declare is written (both drag variants and the computed aerodynamics on both
+/// environments) and flies to the ground; each failure is a line naming the case, the variant
+/// and the field, the others still written, the exit code 2. On the shared folder its declared
+/// flights are, byte for byte, those the whole-flight comparison writes (`rocketpy
+/// --dump-flights`), so what the side-by-side timing flies is what the comparison checks.
+#[test]
+fn regress_convert_writes_every_flight_of_an_unseen_folder() {
+    let root = std::env::temp_dir().join(format!("hpr-validate-convert-{}", std::process::id()));
+    let (cases, out) = (root.join("cases"), root.join("out"));
+    std::fs::create_dir_all(&cases).unwrap();
+    // The case files name their motor and drag files relative to the folder's parent.
+    std::os::unix::fs::symlink(cases_dir().join("../data"), root.join("data")).unwrap();
+    let text = std::fs::read_to_string(cases_dir().join("calisto_inputs.json")).unwrap();
+    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    doc["case"] = "kalisto".into();
+    let mut south = doc["environments"]["wind5W"].clone();
+    south["wind_u_east_m_s"] = 0.0.into();
+    south["wind_v_north_m_s"] = 3.0.into();
+    south["wind_from_direction_deg"] = 180.0.into();
+    doc["environments"] = serde_json::json!({"calm": doc["environments"]["calm"].clone(), "wind3S": south});
+    std::fs::write(cases.join("kalisto_inputs.json"), doc.to_string()).unwrap();
+    let mut odd = doc.clone();
+    odd["case"] = "odd".into();
+    odd["drag_variants"]["c"] = odd["drag_variants"]["b"].clone();
+    std::fs::write(cases.join("odd_inputs.json"), odd.to_string()).unwrap();
+    std::fs::write(cases.join("broken_inputs.json"), "{ not json").unwrap();
+
+    let run = |args: &[&str], cases: &std::path::Path, out: &std::path::Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"))
+            .arg("convert")
+            .arg("--cases")
+            .arg(cases)
+            .arg("--out")
+            .arg(out)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let declared = run(&[], &cases, &out);
+    let computed = run(&["--drag", "computed"], &cases, &out);
+    for o in [&declared, &computed] {
+        assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let err = String::from_utf8_lossy(&declared.stderr);
+    assert!(err.contains("odd c_calm: not converted: odd: drag_variants.c: not a drag variant"), "{err}");
+    assert!(err.contains("odd c_wind3S: not converted"), "{err}");
+    assert!(err.contains("broken: not converted:"), "{err}");
+    let mut names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    let mut want = Vec::new();
+    for case in ["kalisto", "odd"] {
+        for v in ["a_calm", "a_wind3S", "b_calm", "b_wind3S", "computed_calm", "computed_wind3S"] {
+            want.push(format!("{case}_{v}.flight.json"));
+        }
+    }
+    assert_eq!(names, want);
+    for n in &names {
+        let text = std::fs::read_to_string(out.join(n)).unwrap();
+        let flight: Flight = serde_json::from_str(&text).unwrap();
+        let sim = flight.build().unwrap_or_else(|e| panic!("{n}: {e}"));
+        let outcome = sim.run(&mut hpr_engine::recorder::Memory::default()).unwrap_or_else(|e| panic!("{n}: {e}"));
+        assert_eq!(outcome.termination.name(), "ground_hit", "{n}");
+    }
+    // The wind from the south carries the rocket north of the calm flight's landing.
+    let landing = |n: &str| {
+        let flight: Flight = serde_json::from_str(&std::fs::read_to_string(out.join(n)).unwrap()).unwrap();
+        let sim = flight.build().unwrap();
+        let mut rec = hpr_engine::recorder::Memory::default();
+        sim.run(&mut rec).unwrap();
+        rec.events.last().expect("a ground hit").sample.r_cm.y()
+    };
+    assert!(landing("kalisto_a_wind3S.flight.json") > landing("kalisto_a_calm.flight.json") + 10.0);
+
+    let (shared, compared) = (root.join("shared"), root.join("compared"));
+    let o = run(&[], &cases_dir(), &shared);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"))
+        .args(["rocketpy", "--cases"])
+        .arg(cases_dir())
+        .arg("--dump-flights")
+        .arg(&compared)
+        .output()
+        .unwrap();
+    assert!(o.status.code().is_some(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dumped: Vec<_> = std::fs::read_dir(&compared).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(dumped.len(), 16, "the four shared cases' four variants");
+    for n in &dumped {
+        let a = std::fs::read(compared.join(n)).unwrap();
+        let b = std::fs::read(shared.join(n)).unwrap_or_else(|e| panic!("{n:?} not converted: {e}"));
+        assert!(a == b, "{n:?}: convert's flight differs from the comparison's");
+    }
+    std::fs::remove_dir_all(&root).unwrap();
+}
