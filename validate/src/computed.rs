@@ -64,9 +64,8 @@ fn rocketpy_apogee(dir: &Path, case: &str, env: &str) -> Option<f64> {
 }
 
 /// Every case and environment of `dir` flown on hpr's computed aerodynamics, and a failure line
-/// for each that cannot be. With `dump`, each flight flown is written there as
-/// `<case>_computed_<env>.flight.json` (what `hpr fly` reads: the side-by-side timing flies it).
-pub fn run(dir: &Path, dump: Option<&Path>) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
+/// for each that cannot be. `hpr-validate convert --drag computed` writes the same flights.
+pub fn run(dir: &Path) -> Result<(Vec<Row>, Vec<Failure>), ValidateError> {
     let measured = if dir.join(crate::real::MEASURED_FILE).exists() { crate::real::measured(dir)? } else { Vec::new() };
     let mut rows = Vec::new();
     let (cases, mut failures) = crate::load_cases(dir)?;
@@ -75,13 +74,9 @@ pub fn run(dir: &Path, dump: Option<&Path>) -> Result<(Vec<Row>, Vec<Failure>), 
         for env in case.environment_keys() {
             let flown = case.convert(DragVariant::A, &env).and_then(|mut converted| {
                 on_computed_aerodynamics(&mut converted);
-                let apogee = crate::measure::fly(&converted)?
+                crate::measure::fly(&converted)?
                     .apogee_agl_m
-                    .ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })?;
-                if let Some(d) = dump {
-                    crate::write_flight(d, name, &format!("computed_{env}"), &converted.flight)?;
-                }
-                Ok(apogee)
+                    .ok_or_else(|| ValidateError::Flight { reason: "no apogee".into() })
             });
             match flown {
                 Ok(apogee) => rows.push(Row {

@@ -28,7 +28,7 @@ pub fn run(dir: &Path, drag: Drag, out: &Path) -> Result<(Vec<String>, Vec<Failu
     let mut written = Vec::new();
     let (cases, mut failures) = crate::load_cases(dir)?;
     for case in &cases {
-        let name = case.name.clone();
+        let name = &case.name;
         let drags: Vec<(String, Option<DragVariant>)> = match drag {
             Drag::Declared => case.drag_keys().into_iter().map(|k| (k.clone(), DragVariant::from_key(&k))).collect(),
             Drag::Computed => vec![("computed".to_string(), Some(DragVariant::A))],
@@ -57,7 +57,7 @@ pub fn run(dir: &Path, drag: Drag, out: &Path) -> Result<(Vec<String>, Vec<Failu
                     if drag == Drag::Computed {
                         crate::computed::on_computed_aerodynamics(&mut c);
                     }
-                    crate::write_flight(out, &name, &variant, &c.flight)
+                    crate::write_flight(out, name, &variant, &c.flight)
                 });
                 match written_one {
                     Ok(()) => written.push(format!("{name}_{variant}")),

@@ -9,10 +9,10 @@
 //! compared is a line naming the field and the reason (on stderr), the others still fly, and the
 //! exit code is then 2.
 //!
-//! `hpr-validate rocketpy --cases DIR --drag computed [--json] [--dump-flights OUT]` flies every
-//! case on hpr's own aerodynamics and puts its apogee beside RocketPy's on the drag the example
-//! ships, and the measured one where DIR has `measured_data_summary.json` (reported, not
-//! scored); `--dump-flights` writes each flight flown as `<case>_computed_<env>.flight.json`.
+//! `hpr-validate rocketpy --cases DIR --drag computed [--json]` flies every case on hpr's own
+//! aerodynamics and puts its apogee beside RocketPy's on the drag the example ships, and the
+//! measured one where DIR has `measured_data_summary.json` (reported, not scored); `convert
+//! --drag computed` writes those flights.
 //!
 //! `hpr-validate real-flights --cases DIR [--json | --markdown] [--computed-drag]` puts hpr's
 //! apogee beside RocketPy's and the measured one for every case with a measured apogee
@@ -66,8 +66,8 @@ enum Command {
         #[arg(long)]
         markdown: bool,
         /// Also write each converted flight to this directory as `<case>_<variant>.flight.json`
-        /// (with `--drag computed`, `<case>_computed_<env>.flight.json`: the JSON `hpr fly`
-        /// reads; it holds the reference data, so keep it out of the repository).
+        /// (the JSON `hpr fly` reads; it holds the reference data, so keep it out of the
+        /// repository). Not with `--drag computed`: `convert --drag computed` writes those.
         #[arg(long, value_name = "DIR")]
         dump_flights: Option<PathBuf>,
         /// `computed`: fly every case on hpr's own aerodynamics (no declared drag, the computed
@@ -121,10 +121,11 @@ enum Command {
 fn run(cli: Cli) -> anyhow::Result<bool> {
     match cli.command {
         Command::Rocketpy { cases, json, markdown, drag: DragChoice::Computed, dump_flights } => {
-            if let Some(d) = &dump_flights {
-                std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
-            }
-            let (rows, failures) = hpr_validate::computed::run(&cases, dump_flights.as_deref())
+            anyhow::ensure!(
+                dump_flights.is_none(),
+                "--dump-flights: not with --drag computed; `hpr-validate convert --drag computed` writes those flights"
+            );
+            let (rows, failures) = hpr_validate::computed::run(&cases)
                 .with_context(|| format!("flying the cases in {} on computed aerodynamics", cases.display()))?;
             anyhow::ensure!(!rows.is_empty() || !failures.is_empty(), "no <case>_inputs.json in {}", cases.display());
             let mut out = std::io::stdout().lock();

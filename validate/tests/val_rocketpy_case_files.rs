@@ -354,22 +354,18 @@ fn regress_convert_writes_every_flight_of_an_unseen_folder() {
         }
     }
     assert_eq!(names, want);
+    let mut north = std::collections::HashMap::new();
     for n in &names {
         let text = std::fs::read_to_string(out.join(n)).unwrap();
         let flight: Flight = serde_json::from_str(&text).unwrap();
         let sim = flight.build().unwrap_or_else(|e| panic!("{n}: {e}"));
-        let outcome = sim.run(&mut hpr_engine::recorder::Memory::default()).unwrap_or_else(|e| panic!("{n}: {e}"));
+        let mut rec = hpr_engine::recorder::Memory::default();
+        let outcome = sim.run(&mut rec).unwrap_or_else(|e| panic!("{n}: {e}"));
         assert_eq!(outcome.termination.name(), "ground_hit", "{n}");
+        north.insert(n.as_str(), rec.events.last().expect("a ground hit").sample.r_cm.y());
     }
     // The wind from the south carries the rocket north of the calm flight's landing.
-    let landing = |n: &str| {
-        let flight: Flight = serde_json::from_str(&std::fs::read_to_string(out.join(n)).unwrap()).unwrap();
-        let sim = flight.build().unwrap();
-        let mut rec = hpr_engine::recorder::Memory::default();
-        sim.run(&mut rec).unwrap();
-        rec.events.last().expect("a ground hit").sample.r_cm.y()
-    };
-    assert!(landing("kalisto_a_wind3S.flight.json") > landing("kalisto_a_calm.flight.json") + 10.0);
+    assert!(north["kalisto_a_wind3S.flight.json"] > north["kalisto_a_calm.flight.json"] + 10.0, "{north:?}");
 
     let (shared, compared) = (root.join("shared"), root.join("compared"));
     let o = run(&[], &cases_dir(), &shared);

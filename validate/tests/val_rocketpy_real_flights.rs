@@ -351,15 +351,16 @@ fn val_real_flights_fly_on_computed_drag() {
 /// differ by the body lift and the fins at their own roll positions, which a stable rocket flying
 /// at small angles feels only through its weathercocking: the apogees agree within 0.2 %
 /// (measured at most 0.087 %, NDRT 2020). The measured errors are held to the same 15 % as there
-/// (argued above). The binary prints one table line per row, and with `--dump-flights` writes
-/// each row's flight (what `side_by_side.py --drag computed` times), with no declared drag and
-/// the computed normal force. Read back and flown, each gives its row's apogee bit for bit: the
+/// (argued above). The binary prints one table line per row and refuses `--dump-flights`, which
+/// `convert --drag computed` does instead: it writes each row's flight (what `side_by_side.py
+/// --drag computed` times), with no declared drag and the computed normal force. Read back and
+/// flown, each gives its row's apogee bit for bit: the
 /// numbers are written in their shortest exact form and read correctly rounded (decision 0039;
 /// with serde_json's default parser 1.3208499999999999 read back as 1.32085, and Camoes `real`
 /// flew 3.1e-8 higher).
 #[test]
 fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
-    let (rows, failures) = hpr_validate::computed::run(&cases_dir(), None).expect("the folder reads");
+    let (rows, failures) = hpr_validate::computed::run(&cases_dir()).expect("the folder reads");
     assert!(failures.is_empty(), "{failures:?}");
     let (real_rows, _) = real::run(&cases_dir(), &[DragSource::Computed]).expect("the report runs");
     let measured = real::measured(&cases_dir()).expect("measured");
@@ -379,17 +380,22 @@ fn val_rocketpy_drag_computed_puts_three_apogees_side_by_side() {
         let e = r.vs_measured_pct().expect("every case here was measured");
         assert!(e.abs() < 15.0, "{} {}: {e:+.2}%", r.case, r.environment);
     }
-    let dump = std::env::temp_dir().join(format!("hpr-validate-computed-dump-{}", std::process::id()));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"))
-        .args(["rocketpy", "--cases"])
-        .arg(cases_dir())
-        .args(["--drag", "computed", "--dump-flights"])
-        .arg(&dump)
-        .output()
-        .unwrap();
+    // `hpr-validate <sub> --cases DIR <rest>`.
+    let validate = |sub: &str, rest: &[&str]| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hpr-validate"));
+        c.arg(sub).arg("--cases").arg(cases_dir()).args(rest);
+        c
+    };
+    let out = validate("rocketpy", &["--drag", "computed"]).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| case")).count(), rows.len(), "{text}");
+    let dump = std::env::temp_dir().join(format!("hpr-validate-computed-dump-{}", std::process::id()));
+    let refused = validate("rocketpy", &["--drag", "computed", "--dump-flights"]).arg(&dump).output().unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("convert --drag computed"));
+    let out = validate("convert", &["--drag", "computed", "--out"]).arg(&dump).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(std::fs::read_dir(&dump).unwrap().count(), rows.len(), "one file a row");
     for r in &rows {
         let path = dump.join(format!("{}_computed_{}.flight.json", r.case, r.environment));
