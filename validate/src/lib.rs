@@ -15,6 +15,7 @@ pub mod measure;
 pub mod openrocket;
 pub mod openrocket_compare;
 pub mod openrocket_report;
+pub mod outline;
 pub mod real;
 pub mod report;
 pub mod rocketpy;

@@ -27,9 +27,9 @@ use std::path::{Path, PathBuf};
 
 use hpr_service::wire::{
     AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeModeSpec, CdSpec, ComponentSpec, CrossSectionSpec,
-    EnvironmentSpec, FinSetSpec, Flight, GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec,
-    NormalForceSpec, NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec,
-    RocketSpec, SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
+    EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec, GrainsSpec, GravitySpec, LaunchSpec,
+    MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec,
+    PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -246,7 +246,7 @@ impl Case {
                         }),
                     ));
                 }
-                Some("TrapezoidalFins") => {
+                Some(fins @ ("TrapezoidalFins" | "EllipticalFins" | "FreeFormFins")) => {
                     // RocketPy's section slope is its airfoil table's slope at zero angle: the first
                     // segment of the linear interpolation it differentiates there (as in
                     // engine/tests/val_rocketpy_barrowman.rs, which checks the slopes it gives).
@@ -254,27 +254,63 @@ impl Case {
                         None => None,
                         Some(a) => Some(self.airfoil_slope(a, &format!("{path}/airfoil"))?),
                     };
-                    placed.push((
-                        at,
-                        ComponentSpec::FinSet(FinSetSpec {
+                    // Errors name the field from the document's root.
+                    let num = |ptr: &str| {
+                        self.num_at(s, ptr)
+                            .map_err(|_| self.field_err(&format!("{path}{ptr}"), "missing or not a number"))
+                    };
+                    let count =
+                        s["n"].as_u64().ok_or_else(|| self.field_err(&format!("{path}/n"), "missing or not a count"))?
+                            as u32;
+                    let cross_section = if slope.is_some() { CrossSectionSpec::Airfoil } else { FIN_CROSS_SECTION };
+                    let cant_deg = num("/cant_angle_rad")?.to_degrees();
+                    let body_radius_m = num("/rocket_radius")?;
+                    // Each kind's own fields, then what every fin set shares.
+                    macro_rules! fin_set {
+                        ($spec:ident { $($field:ident: $value:expr),* $(,)? }) => {
+                            $spec {
+                                $($field: $value,)*
+                                count,
+                                thickness_m: FIN_THICKNESS_M,
+                                cross_section,
+                                cant_deg,
+                                body_radius_m,
+                                section_lift_slope_per_rad: slope,
+                                mass: massless.clone(),
+                                ..Default::default()
+                            }
+                        };
+                    }
+                    let component = match fins {
+                        "TrapezoidalFins" => ComponentSpec::FinSet(fin_set!(FinSetSpec {
                             station_m: at,
-                            count: s["n"]
-                                .as_u64()
-                                .ok_or_else(|| self.field_err(&format!("{path}/n"), "missing or not a count"))?
-                                as u32,
-                            root_chord_m: self.num_at(s, "/root_chord")?,
-                            tip_chord_m: self.num_at(s, "/geometry/tip_chord")?,
-                            span_m: self.num_at(s, "/span")?,
-                            sweep_m: self.num_at(s, "/geometry/sweep_length")?,
-                            thickness_m: FIN_THICKNESS_M,
-                            cross_section: if slope.is_some() { CrossSectionSpec::Airfoil } else { FIN_CROSS_SECTION },
-                            cant_deg: self.num_at(s, "/cant_angle_rad")?.to_degrees(),
-                            body_radius_m: self.num_at(s, "/rocket_radius")?,
-                            section_lift_slope_per_rad: slope,
-                            mass: massless.clone(),
-                            ..Default::default()
-                        }),
-                    ));
+                            root_chord_m: num("/root_chord")?,
+                            tip_chord_m: num("/geometry/tip_chord")?,
+                            span_m: num("/span")?,
+                            sweep_m: num("/geometry/sweep_length")?,
+                        })),
+                        "EllipticalFins" => ComponentSpec::EllipticalFinSet(fin_set!(EllipticalFinSetSpec {
+                            station_m: at,
+                            root_chord_m: num("/root_chord")?,
+                            span_m: num("/span")?,
+                        })),
+                        _ => {
+                            // The outline is the geometry's `shape_points` (RocketPy 1.13.0
+                            // `_FreeFormGeometry`), or the surface's own.
+                            let (field, raw) = match s.pointer("/geometry/shape_points") {
+                                Some(v) if !v.is_null() => (format!("{path}/geometry/shape_points"), v),
+                                _ => (format!("{path}/shape_points"), &s["shape_points"]),
+                            };
+                            let points = self.points(raw, &field)?;
+                            let outline = crate::outline::hpr_outline(&points)
+                                .map_err(|reason| self.field_err(&field, reason))?;
+                            ComponentSpec::FreeFormFinSet(fin_set!(FreeFormFinSetSpec {
+                                station_m: at + outline.leading_edge_x_m,
+                                points_m: outline.points_m,
+                            }))
+                        }
+                    };
+                    placed.push((at, component));
                 }
                 Some("Tail") => {
                     tails.push((
@@ -633,6 +669,18 @@ impl Case {
             trigger_lift_m: lift,
             weather,
         })
+    }
+
+    /// A list of [x, y] points (a free-form fin's outline), or an error naming `field`.
+    fn points(&self, v: &Value, field: &str) -> Result<Vec<[f64; 2]>, ValidateError> {
+        v.as_array()
+            .ok_or_else(|| self.field_err(field, "missing or not a list of points"))?
+            .iter()
+            .map(|p| match (p.get(0).and_then(Value::as_f64), p.get(1).and_then(Value::as_f64), p.get(2)) {
+                (Some(x), Some(y), None) => Ok([x, y]),
+                _ => Err(self.field_err(field, "a point is not two numbers")),
+            })
+            .collect()
     }
 
     /// An airfoil's section lift slope, per radian, as RocketPy takes it: the slope at 1e-3 of

@@ -387,3 +387,106 @@ fn regress_convert_writes_every_flight_of_an_unseen_folder() {
     }
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+/// A case of a kind no shared case has: Calisto with its fins given as RocketPy's
+/// `FreeFormFins` and `EllipticalFins` (their outline under `geometry.shape_points`, as RocketPy
+/// 1.13.0's `_FreeFormGeometry` holds it). Each converts and flies to the ground.
+/// - The trapezoid's outline walked root first and closed by repeating its first point (as
+///   RocketPy's Hedy example writes its fins) is hpr's outline of the same trapezoid, and flies
+///   the trapezoid's flight. The two take the planform's numbers by different formulas (closed
+///   form, polygon integrals), so their coefficients may differ by rounding, which the adaptive
+///   steps can carry into the trajectory at the tolerance's scale (1e-8 relative): the apogees
+///   must agree to 1e-8 relative (measured equal, bit for bit).
+/// - The part of an outline inside the body (a root that follows a boattail below y = 0) is cut
+///   off at y = 0 (ADR 0041): the same trapezoid again.
+/// - Elliptical fins keep their root chord and span.
+/// - An outline that never reaches the body is a line naming the field, not a flight.
+#[test]
+fn regress_free_form_and_elliptical_fins_convert_and_fly() {
+    let base = case("calisto");
+    let fins = base.inputs["rocket"]["aerodynamic_surfaces"]
+        .as_array()
+        .expect("surfaces")
+        .iter()
+        .position(|s| s["type"] == "TrapezoidalFins")
+        .expect("calisto has trapezoidal fins");
+    let with_fins = |kind: &str, outline: Option<serde_json::Value>| {
+        let mut c = base.clone();
+        let s = &mut c.inputs["rocket"]["aerodynamic_surfaces"][fins];
+        s["type"] = kind.into();
+        let g = s["geometry"].as_object_mut().expect("a geometry");
+        g.remove("tip_chord");
+        g.remove("sweep_length");
+        if let Some(points) = outline {
+            g.insert("shape_points".into(), points);
+        }
+        c
+    };
+    let fly = |c: &Case| {
+        let conv = c.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+        let sim = conv.flight.build().expect("builds");
+        let mut rec = hpr_engine::recorder::Memory::default();
+        let outcome = sim.run(&mut rec).expect("flies");
+        assert_eq!(outcome.termination.name(), "ground_hit");
+        let apogee = rec
+            .events
+            .iter()
+            .find(|e| e.kind == hpr_engine::recorder::EventKind::Apogee)
+            .expect("an apogee")
+            .sample
+            .h_cm_m;
+        (conv.flight, apogee)
+    };
+    let outline_of = |f: &Flight| {
+        f.rocket
+            .components
+            .iter()
+            .find_map(|k| match k {
+                hpr_service::wire::ComponentSpec::FreeFormFinSet(f) => Some((f.station_m, f.points_m.clone())),
+                _ => None,
+            })
+            .expect("a free-form fin set")
+    };
+    let (trapezoid, h_trapezoid) = fly(&base);
+    let station = trapezoid
+        .rocket
+        .components
+        .iter()
+        .find_map(|k| match k {
+            hpr_service::wire::ComponentSpec::FinSet(f) => Some(f.station_m),
+            _ => None,
+        })
+        .expect("a fin set");
+    let want = vec![[0.0, 0.0], [0.06, 0.11], [0.12, 0.11], [0.12, 0.0]];
+
+    let root_first = serde_json::json!([[0, 0], [0.12, 0], [0.12, 0.11], [0.06, 0.11], [0, 0]]);
+    let (flight, h) = fly(&with_fins("FreeFormFins", Some(root_first)));
+    assert_eq!(outline_of(&flight), (station, want.clone()));
+    assert!(((h - h_trapezoid) / h_trapezoid).abs() < 1e-8, "{h} against the trapezoid's {h_trapezoid}");
+
+    let below = serde_json::json!([[0, 0], [0.12, -0.01], [0.12, 0.11], [0.06, 0.11], [0, 0]]);
+    let (flight, _) = fly(&with_fins("FreeFormFins", Some(below)));
+    assert_eq!(outline_of(&flight), (station, want));
+
+    let (flight, _) = fly(&with_fins("EllipticalFins", None));
+    let e = flight
+        .rocket
+        .components
+        .iter()
+        .find_map(|k| match k {
+            hpr_service::wire::ComponentSpec::EllipticalFinSet(f) => Some(f.clone()),
+            _ => None,
+        })
+        .expect("an elliptical fin set");
+    assert_eq!((e.station_m, e.root_chord_m, e.span_m, e.count), (station, 0.12, 0.11, 4));
+
+    let floating = serde_json::json!([[0, 0.01], [0.06, 0.11], [0.12, 0.11], [0.12, 0.01]]);
+    let err = with_fins("FreeFormFins", Some(floating)).convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("/rocket/aerodynamic_surfaces/{fins}/geometry/shape_points"))
+            && err.contains("no edge on the body"),
+        "{err}"
+    );
+    let err = with_fins("FreeFormFins", None).convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("shape_points") && err.contains("missing"), "{err}");
+}
