@@ -225,13 +225,28 @@ impl Case {
                         "conical" | "cone" => NoseShapeSpec::Conical,
                         "elliptical" => NoseShapeSpec::Elliptical,
                         "lvhaack" => NoseShapeSpec::LvHaack,
-                        "parabolic" => NoseShapeSpec::Parabolic,
-                        "powerseries" if s["power"].as_f64() == Some(0.5) => NoseShapeSpec::PowerHalf,
+                        // RocketPy 1.13.0's "parabolic" profile is R (2x/L − (x/L)²): the full
+                        // parabola, K′ = 1 (`NoseCone.kind`'s `y_nosecone`).
+                        "parabolic" => NoseShapeSpec::ParabolicSeries { k: 1.0 },
+                        "powerseries" => match s["power"].as_f64() {
+                            Some(0.5) => NoseShapeSpec::PowerHalf,
+                            Some(n) if n > 0.0 && n <= 1.0 => NoseShapeSpec::PowerSeries { n },
+                            _ => {
+                                return Err(self.field_err(
+                                    &format!("{path}/power"),
+                                    "a power-series nose needs its power, in (0, 1]",
+                                ))
+                            }
+                        },
                         other => {
                             return Err(self
                                 .field_err(&format!("{path}/kind"), format!("nose kind {other:?} has no hpr shape")))
                         }
                     };
+                    // RocketPy's bluffness (a spherical tip) reaches its lift and centre of
+                    // pressure only through the shortened length the case records
+                    // (`NoseCone.evaluate_geometrical_parameters`); hpr flies the sharp profile of
+                    // that length.
                     let length = self.num_at(s, "/length")?;
                     nose_end = at + length;
                     placed.push((

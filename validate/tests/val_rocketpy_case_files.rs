@@ -490,3 +490,43 @@ fn regress_free_form_and_elliptical_fins_convert_and_fly() {
     let err = with_fins("FreeFormFins", None).convert(DragVariant::A, "calm").unwrap_err().to_string();
     assert!(err.contains("shape_points") && err.contains("missing"), "{err}");
 }
+
+/// RocketPy 1.13.0's nose kinds as hpr's profiles: its "parabolic" is the full parabola
+/// R (2x/L − (x/L)²) (K′ = 1, `NoseCone.kind`), "lv haack" (spaces and case ignored) the
+/// LV-Haack, and a "powerseries" of any power in (0, 1] the power series of that power; a
+/// power outside it, or none, is an error naming the field.
+#[test]
+fn regress_nose_kinds_are_rocketpys_profiles() {
+    use hpr_service::wire::{ComponentSpec, NoseShapeSpec};
+    let base = case("calisto");
+    let nose = base.inputs["rocket"]["aerodynamic_surfaces"]
+        .as_array()
+        .expect("surfaces")
+        .iter()
+        .position(|s| s["type"] == "NoseCone")
+        .expect("a nose");
+    let with = |kind: &str, power: Option<f64>| {
+        let mut c = base.clone();
+        c.inputs["rocket"]["aerodynamic_surfaces"][nose]["kind"] = kind.into();
+        c.inputs["rocket"]["aerodynamic_surfaces"][nose]["power"] = power.map_or(serde_json::Value::Null, Into::into);
+        c.convert(DragVariant::A, "calm").map(|conv| {
+            conv.flight
+                .rocket
+                .components
+                .iter()
+                .find_map(|k| match k {
+                    ComponentSpec::NoseCone(n) => Some(n.shape),
+                    _ => None,
+                })
+                .expect("a nose cone")
+        })
+    };
+    assert_eq!(with("parabolic", None).unwrap(), NoseShapeSpec::ParabolicSeries { k: 1.0 });
+    assert_eq!(with("lv haack", None).unwrap(), NoseShapeSpec::LvHaack);
+    assert_eq!(with("powerseries", Some(0.5)).unwrap(), NoseShapeSpec::PowerHalf);
+    assert_eq!(with("powerseries", Some(0.7)).unwrap(), NoseShapeSpec::PowerSeries { n: 0.7 });
+    for bad in [None, Some(1.5), Some(0.0)] {
+        let err = with("powerseries", bad).unwrap_err().to_string();
+        assert!(err.contains(&format!("/rocket/aerodynamic_surfaces/{nose}/power")), "{err}");
+    }
+}
