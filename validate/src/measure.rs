@@ -72,6 +72,15 @@ pub struct Measured {
     pub landing_east_m: Option<f64>,
     /// D's drift north there, m.
     pub landing_north_m: Option<f64>,
+    /// The flight's last state, wherever it ended (a time cap, RocketPy's `max_time`, or the
+    /// ground): time, s.
+    pub end_time_s: f64,
+    /// Speed of D there, m/s.
+    pub end_speed_m_s: f64,
+    /// D's drift east there, m.
+    pub end_east_m: f64,
+    /// D's drift north there, m.
+    pub end_north_m: f64,
     /// How hpr's flight ended.
     pub termination: String,
     /// Accepted steps.
@@ -144,6 +153,9 @@ impl Watch {
 
 impl Recorder for Watch {
     fn step(&mut self, s: &Sample) -> Result<(), RecorderStop> {
+        let (x, y) = self.drift(s);
+        (self.m.end_time_s, self.m.end_east_m, self.m.end_north_m) = (s.t_s, x, y);
+        self.m.end_speed_m_s = s.velocity_of(&self.dry).norm();
         self.see(s);
         Ok(())
     }

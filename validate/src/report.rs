@@ -183,6 +183,18 @@ pub fn compare(case: &str, variant: &str, wind: &str, results: &Value, m: &Measu
         rp("landing_drift_m").or_else(|| Some(rp("landing_x_m_east")?.hypot(rp("landing_y_m_north")?))).unwrap_or(0.0);
     // (field, unit, ours, tolerance kind, scored, drift length for the drift tolerance)
     type Spec = (&'static str, &'static str, Option<f64>, Tol, bool, f64);
+    // RocketPy's flight stopped before its impact (`max_time`, Lince's example): its "impact" and
+    // "landing" are its last state, compared with hpr's at the same time cap, or, where hpr's
+    // flight ended elsewhere (`terminate_on_apogee`), not compared.
+    let stopped_early = results.get("terminated_by_impact").and_then(Value::as_bool) == Some(false);
+    let same_end = stopped_early && rp("impact_time_s").is_some_and(|t| (m.end_time_s - t).abs() <= 1e-9 * t.abs());
+    let end = |at_impact: Option<f64>, at_end: f64| match (stopped_early, same_end) {
+        (false, _) => at_impact,
+        (true, true) => Some(at_end),
+        (true, false) => None,
+    };
+    // Whether the flights' ends are compared (scored) at all.
+    let ends = !stopped_early || same_end;
     let spec: Vec<Spec> = vec![
         ("apogee_m_agl", "m", m.apogee_agl_m, Tol::Rel, true, 0.0),
         ("apogee_time_s", "s", m.apogee_time_s, Tol::Rel, true, 0.0),
@@ -192,12 +204,12 @@ pub fn compare(case: &str, variant: &str, wind: &str, results: &Value, m: &Measu
         ("out_of_rail_time_s", "s", m.rail_exit_time_s, Tol::Rel, false, 0.0),
         ("out_of_rail_speed_m_s", "m/s", m.rail_exit_speed_m_s, Tol::Rel, true, 0.0),
         ("burnout_time_s", "s", m.burnout_time_s, Tol::Rel, false, 0.0),
-        ("impact_time_s", "s", m.impact_time_s, Tol::Rel, true, 0.0),
-        ("impact_speed_m_s", "m/s", m.impact_speed_m_s, Tol::Rel, true, 0.0),
+        ("impact_time_s", "s", end(m.impact_time_s, m.end_time_s), Tol::Rel, ends, 0.0),
+        ("impact_speed_m_s", "m/s", end(m.impact_speed_m_s, m.end_speed_m_s), Tol::Rel, ends, 0.0),
         ("apogee_x_m_east", "m", m.apogee_east_m, Tol::Drift, calm, apogee_drift),
         ("apogee_y_m_north", "m", m.apogee_north_m, Tol::Drift, calm, apogee_drift),
-        ("landing_x_m_east", "m", m.landing_east_m, Tol::Drift, calm, landing_drift),
-        ("landing_y_m_north", "m", m.landing_north_m, Tol::Drift, calm, landing_drift),
+        ("landing_x_m_east", "m", end(m.landing_east_m, m.end_east_m), Tol::Drift, calm && ends, landing_drift),
+        ("landing_y_m_north", "m", end(m.landing_north_m, m.end_north_m), Tol::Drift, calm && ends, landing_drift),
     ];
     let rows = spec
         .into_iter()

@@ -565,14 +565,21 @@ impl Case {
         // `self.parachute_cd_s`, set from the parachute whose event began the phase), so a main
         // replaces the drogue. hpr sums the drag areas of every open parachute. Each parachute is
         // therefore given its C_D·S less those that open before it, in the order they open, so
-        // that the sum hpr flies is RocketPy's area at every moment. A later parachute smaller
-        // than an earlier one has no such form and is refused.
+        // that the sum hpr flies is RocketPy's area at every moment. A later parachute of the
+        // same C_D·S changes nothing when RocketPy opens it (RocketPy's Hedy example gives its
+        // main the drogue's area, the main having failed to open fully): it is left out, and said
+        // so. A later parachute smaller than an earlier one has no such form and is refused.
         let mut order: Vec<usize> = (0..parachutes.len()).collect();
         order.sort_by(|&i, &j| rank[j].total_cmp(&rank[i]));
         let mut open_before = 0.0;
+        let mut unchanged = Vec::new();
         for &k in &order {
             let own = parachutes[k].cd_s_m2;
             let added = own - open_before;
+            if added == 0.0 && own > 0.0 {
+                unchanged.push(k);
+                continue;
+            }
             if added.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(self.field_err(
                     &format!("/rocket/parachutes/{k}/cd_s_m2"),
@@ -581,6 +588,20 @@ impl Case {
             }
             parachutes[k].cd_s_m2 = added;
             open_before = own;
+        }
+        unchanged.sort_unstable();
+        for &k in unchanged.iter().rev() {
+            let p = parachutes.remove(k);
+            trigger_heights_m.remove(k);
+            inputs.push(InputSource {
+                input: "parachutes",
+                file: None,
+                note: format!(
+                    "parachutes[{k}] ({}) has the C_D·S of the parachute it replaces ({} m²): nothing changes when it opens, so it is not flown",
+                    p.name, p.cd_s_m2
+                ),
+                check: None,
+            });
         }
 
         let (environment, weather) = self.environment(env)?;
@@ -591,6 +612,7 @@ impl Case {
             friction: 0.0,
         };
         let air_brakes = self.air_brakes(rocket)?;
+        let settings = self.flight_settings(doc)?;
         let mut flight = Flight {
             rocket: RocketSpec {
                 components,
@@ -603,7 +625,7 @@ impl Case {
             air_brakes,
             environment,
             launch,
-            settings: SettingsSpec::default(),
+            settings,
         };
 
         // Built as a user's flight is built, then checked: every file read against what RocketPy
@@ -684,6 +706,43 @@ impl Case {
             trigger_lift_m: lift,
             weather,
         })
+    }
+
+    /// hpr's settings from RocketPy's `Flight` arguments beyond the rail and its direction.
+    /// `max_time` is where RocketPy's flight stops (Lince's example stops its first flight under
+    /// the canopy, to go on from there with another rocket): hpr's time cap. RocketPy's own
+    /// integrator settings (`rtol`, `atol`, step limits, `time_overshoot`, `ode_solver`) and
+    /// `terminate_on_apogee` (hpr flies on; the report compares what RocketPy reached) leave the
+    /// flight as it is; hpr flies at its own tolerance (ADR 0011). Anything else, or a flight
+    /// that starts from another's state (`initial_solution`), has no hpr form.
+    fn flight_settings(&self, doc: &Value) -> Result<SettingsSpec, ValidateError> {
+        let mut settings = SettingsSpec::default();
+        let Some(kwargs) = doc["flight_kwargs"].as_object() else {
+            return Err(self.field_err("flight_kwargs", "missing or not an object"));
+        };
+        for (k, v) in kwargs {
+            let field = format!("flight_kwargs.{k}");
+            match k.as_str() {
+                "rail_length" | "inclination" | "heading" => {}
+                "max_time" => match v.as_f64() {
+                    Some(t) if t > 0.0 && t.is_finite() => settings.time_cap_s = t,
+                    _ => return Err(self.field_err(&field, "not a positive time")),
+                },
+                "rtol"
+                | "atol"
+                | "max_time_step"
+                | "min_time_step"
+                | "time_overshoot"
+                | "ode_solver"
+                | "verbose"
+                | "name"
+                | "terminate_on_apogee" => {}
+                "equations_of_motion" if v.as_str().is_none_or(|e| e == "standard") => {}
+                _ if v.is_null() => {}
+                _ => return Err(self.field_err(&field, format!("{} has no hpr form", sources::describe(v)))),
+            }
+        }
+        Ok(settings)
     }
 
     /// A list of [x, y] points (a free-form fin's outline), or an error naming `field`.
@@ -1162,12 +1221,17 @@ impl Case {
             // to it, which the text cannot say.
             return Ok(fallback(format!("the burn starts at {burn_start_s} s on a RASP curve")));
         }
-        let (path, bytes) = sources::read_named(&self.name, &self.data_root, rel)?;
-        let file_err = |reason: String| ValidateError::Read { path: path.display().to_string(), reason };
+        let (_, bytes) = sources::read_named(&self.name, &self.data_root, rel)?;
         let mut text = sources::latin1(&bytes);
         let mut read_note = "read".to_string();
+        // A file hpr's reader refuses (Lince's `.eng` has no RASP header line, which RocketPy's
+        // reader does not need) is said so, and RocketPy's curve as used is flown.
+        let unreadable = |reason: String| fallback(format!("the file {rel} is not one hpr reads ({reason})"));
         if kind == ThrustFile::Csv {
-            let raw = hpr_service::wire::parse_csv_curve(&text).map_err(file_err)?;
+            let raw = match hpr_service::wire::parse_csv_curve(&text) {
+                Ok(raw) => raw,
+                Err(reason) => return Ok(unreadable(reason)),
+            };
             let (rows, note) = sources::sorted_rows(raw);
             if note != "read" || burn_start_s != 0.0 {
                 read_note = note;
@@ -1186,7 +1250,10 @@ impl Case {
                 text = out;
             }
         }
-        let full = kind.curve(&text).map_err(file_err)?;
+        let full = match kind.curve(&text) {
+            Ok(full) => full,
+            Err(reason) => return Ok(unreadable(reason)),
+        };
         let end = full.burn_time_s();
         let (text, note) = match self.motor_kwarg(m, "burn_time").map(|v| (v, sources::declared_burn_time(v))) {
             None => (text, format!("{read_note}; no burn_time declared")),

@@ -71,7 +71,7 @@ pub const BURN_TIME_TOL_S: f64 = 1e-12;
 /// Where one input of a converted flight came from, and how it compares with what RocketPy flew.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct InputSource {
-    /// Which input: `thrust`, `power_off_drag` or `power_on_drag`.
+    /// Which input: `thrust`, `power_off_drag`, `power_on_drag`, or `parachutes` (one left out).
     pub input: &'static str,
     /// The file read, as the case names it (relative to the cases directory's parent); `None`
     /// when the normalized field was flown instead.

@@ -530,3 +530,78 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
         assert!(err.contains(&format!("/rocket/aerodynamic_surfaces/{nose}/power")), "{err}");
     }
 }
+
+/// What RocketPy's examples do that the shared cases do not, each converted as RocketPy flies it:
+/// - a main parachute given the C_D·S of the drogue it replaces (RocketPy's Hedy example):
+///   nothing changes when it opens, so it is left out, with a line saying so; a main smaller
+///   than the drogue is still refused;
+/// - a thrust file hpr's reader refuses (Lince's `.eng` has no RASP header): RocketPy's curve as
+///   used is flown, with a line saying why;
+/// - `flight_kwargs.max_time` (Lince's first flight stops under its canopy): hpr's time cap, and
+///   the report compares RocketPy's last state with hpr's at that time; an argument with no
+///   hpr form is an error naming it.
+#[test]
+fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
+    let base = case("calisto");
+    let chute = |name: &str| {
+        base.inputs["rocket"]["parachutes"].as_array().unwrap().iter().position(|p| p["name"] == name).unwrap()
+    };
+    let (main, drogue) = (chute("Main"), chute("Drogue"));
+    let drogue_cds = base.inputs["rocket"]["parachutes"][drogue]["cd_s_m2"].clone();
+    let mut same = base.clone();
+    same.inputs["rocket"]["parachutes"][main]["cd_s_m2"] = drogue_cds.clone();
+    let conv = same.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(conv.flight.parachutes.len(), 1);
+    assert_eq!((conv.flight.parachutes[0].name.as_str(), conv.flight.parachutes[0].cd_s_m2), ("Drogue", 1.0));
+    assert!(conv.inputs.iter().any(|i| i.input == "parachutes" && i.note.contains("Main")), "{:?}", conv.inputs);
+    assert_eq!(conv.trigger_heights_m.len(), 1);
+    hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    let mut smaller = base.clone();
+    smaller.inputs["rocket"]["parachutes"][main]["cd_s_m2"] = 0.5.into();
+    let err = smaller.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains(&format!("/rocket/parachutes/{main}/cd_s_m2")), "{err}");
+
+    // A header-less copy of Calisto's RASP file, in a folder of its own.
+    let root = std::env::temp_dir().join(format!("hpr-validate-forms-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(root.join("cases")).unwrap();
+    std::fs::create_dir_all(root.join("data/motors")).unwrap();
+    let shared = cases_dir().join("../data");
+    for d in ["rockets", "airfoils"] {
+        std::os::unix::fs::symlink(shared.join(d), root.join("data").join(d)).unwrap();
+    }
+    let eng = std::fs::read_to_string(shared.join("motors/cesaroni/Cesaroni_M1670.eng")).unwrap();
+    let headerless: String = eng.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    std::fs::write(root.join("data/motors/headerless.eng"), headerless).unwrap();
+    let mut doc = base.inputs.clone();
+    doc["rocket"]["motor"]["constructor_kwargs"]["thrust_source"] = "data/motors/headerless.eng".into();
+    doc["flight_kwargs"]["max_time"] = 100.0.into();
+    let path = root.join("cases/calisto_inputs.json");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let c = Case::load(&path).unwrap();
+    let conv = c.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    let thrust = conv.inputs.iter().find(|i| i.input == "thrust").unwrap();
+    assert!(
+        thrust.note.contains("not one hpr reads") && thrust.note.contains("RocketPy's curve as used"),
+        "{}",
+        thrust.note
+    );
+    assert!(matches!(conv.flight.motors[0].thrust, ThrustSpec::Points(_)));
+    assert_eq!(conv.flight.settings.time_cap_s, 100.0);
+    let m = hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((m.termination.as_str(), m.end_time_s), ("time_cap", 100.0));
+    // RocketPy's results of a flight stopped at max_time: its last state is compared with hpr's.
+    let results = serde_json::json!({"terminated_by_impact": false, "impact_time_s": 100.0,
+        "impact_speed_m_s": m.end_speed_m_s, "landing_x_m_east": m.end_east_m, "landing_y_m_north": m.end_north_m});
+    let cmp = hpr_validate::report::compare("calisto", "a_calm", "calm", &results, &m);
+    for metric in ["impact_time_s", "impact_speed_m_s", "landing_x_m_east", "landing_y_m_north"] {
+        let r = cmp.rows.iter().find(|r| r.metric == metric).unwrap();
+        assert_eq!(r.diff_abs, Some(0.0), "{metric}: {r:?}");
+    }
+    let mut bad = doc.clone();
+    bad["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0]);
+    std::fs::write(&path, bad.to_string()).unwrap();
+    let err = Case::load(&path).unwrap().convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("flight_kwargs.initial_solution") && err.contains("no hpr form"), "{err}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
