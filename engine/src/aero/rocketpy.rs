@@ -22,7 +22,7 @@ impl Airframe {
                     format!("nose cone (components[{i}])"),
                     // CNα = 2 A_base/A_ref (Barrowman 1967, ch. 3; Niskanen 2013, ch. 3).
                     MachTable::constant(2.0 * PI * n.base_radius_m.powi(2) / a_ref),
-                    p.station_m + nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
+                    p.station_m + rocketpy_nose_cp_from_tip_m(n.shape, n.length_m, n.base_radius_m),
                 )),
                 Component::Transition(t) if t.fore_radius_m != t.aft_radius_m => {
                     out.push(LiftSurface::slope(
@@ -76,6 +76,20 @@ impl Airframe {
             }
         }
         roll
+    }
+}
+
+/// RocketPy 1.13.0's nose centre of pressure, k L aft of the tip with its `NoseCone.kind`'s k:
+/// Barrowman's L − V/A_base for every profile it names but two, where its k is a constant of its
+/// own: 0.563 for the LV-Haack (the profile's volume fraction 9/16; Barrowman's centre is 7/16 L)
+/// and 0.5 for its "parabolic", the full parabola (Barrowman's 7/15 L). This model flies
+/// RocketPy's, so that a comparison's nose lifts where RocketPy's does; the computed model keeps
+/// Barrowman's (ADR 0009, 2026-12-22 amendment).
+pub fn rocketpy_nose_cp_from_tip_m(shape: NoseShape, length: f64, base_radius: f64) -> f64 {
+    match shape {
+        NoseShape::Haack { c } if c == 1.0 / 3.0 => 0.563 * length,
+        NoseShape::Parabolic { k: 1.0 } => 0.5 * length,
+        _ => nose_cp_from_tip_m(shape, length, base_radius),
     }
 }
 
@@ -319,6 +333,24 @@ mod tests {
     const S: f64 = 0.1;
     const M: f64 = 0.06;
     const T_FIN: f64 = 0.003;
+
+    /// RocketPy's nose centres of pressure: its two constants of its own (LV-Haack 0.563 L, the
+    /// full parabola 0.5 L) where Barrowman's differ (7/16, 7/15), Barrowman's where they agree
+    /// (von Kármán 1/2, cone 2/3, power series 2n/(2n + 1)), to rounding.
+    #[test]
+    fn analytic_rocketpy_nose_centres_of_pressure() {
+        let cp = |shape| rocketpy_nose_cp_from_tip_m(shape, 2.0, 0.1) / 2.0;
+        assert_eq!(cp(NoseShape::Haack { c: 1.0 / 3.0 }), 0.563);
+        assert_eq!(cp(NoseShape::Parabolic { k: 1.0 }), 0.5);
+        for (shape, k) in [
+            (NoseShape::VonKarman, 0.5),
+            (NoseShape::Conical, 2.0 / 3.0),
+            (NoseShape::PowerSeries { n: 0.7 }, 1.4 / 2.4),
+            (NoseShape::Parabolic { k: 0.5 }, 1.0 - (4.0 / 3.0 - 0.5 + 0.05) / 2.25),
+        ] {
+            assert!((cp(shape) - k).abs() < 1e-15, "{shape:?}: {} against {k}", cp(shape));
+        }
+    }
 
     fn fins(mass: PartMass) -> FinSet {
         FinSet::trapezoidal(4, A, B, S, M, T_FIN, 0.0, R, None, mass)

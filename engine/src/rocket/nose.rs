@@ -203,7 +203,8 @@ pub fn nose_volume_fraction(shape: NoseShape, length: f64, base_radius: f64) -> 
 /// The nose cone's centre of pressure, m aft of its tip: X = L − V/A_base (Barrowman 1967,
 /// ch. 3; Niskanen 2013, ch. 3). For the shapes RocketPy 1.13.0 names this is its `k L`
 /// except the parabolic (RocketPy 0.5 L, Barrowman 7/15 L for K′ = 1) and LV-Haack (RocketPy
-/// 0.563 L, Barrowman 7/16 L), where this follows Barrowman.
+/// 0.563 L, Barrowman 7/16 L), where this follows Barrowman (the RocketPy normal-force model
+/// takes RocketPy's: `aero::rocketpy::rocketpy_nose_cp_from_tip_m`).
 pub fn nose_cp_from_tip_m(shape: NoseShape, length: f64, base_radius: f64) -> f64 {
     length * (1.0 - nose_volume_fraction(shape, length, base_radius))
 }
