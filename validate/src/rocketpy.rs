@@ -212,6 +212,17 @@ impl Case {
         // give the airframe a body from the nose's base to the nozzle, where the rail guides sit.
         let mut placed: Vec<(f64, ComponentSpec)> = Vec::new();
         let mut tails: Vec<(f64, f64, f64, f64)> = Vec::new(); // station, length, fore r, aft r
+                                                               // Where the body narrows (boattails), fore and aft stations: a free-form fin's root may
+                                                               // be drawn down along one (outline.rs).
+        let mut narrowing: Vec<(f64, f64)> = Vec::new();
+        for s in surfaces.iter().filter(|s| s["type"] == "Tail") {
+            let (fore, aft) = (s["top_radius"].as_f64(), s["bottom_radius"].as_f64());
+            if let (Some(fore), Some(aft), Some(len), Ok(z)) = (fore, aft, s["length"].as_f64(), z_of(s)) {
+                if fore > aft {
+                    narrowing.push((station(z), station(z) + len));
+                }
+            }
+        }
         let mut nose_end = 0.0;
         for (i, s) in surfaces.iter().enumerate() {
             let at = station(z_of(s)?);
@@ -317,7 +328,12 @@ impl Case {
                                 _ => (format!("{path}/shape_points"), &s["shape_points"]),
                             };
                             let points = self.points(raw, &field)?;
-                            let outline = crate::outline::hpr_outline(&points)
+                            let (x_min, x_max) = points
+                                .iter()
+                                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[0]), hi.max(p[0])));
+                            let body_narrows =
+                                narrowing.iter().any(|&(fore, aft)| fore < at + x_max && aft > at + x_min);
+                            let outline = crate::outline::hpr_outline(&points, body_narrows)
                                 .map_err(|reason| self.field_err(&field, reason))?;
                             ComponentSpec::FreeFormFinSet(fin_set!(FreeFormFinSetSpec {
                                 station_m: at + outline.leading_edge_x_m,

@@ -465,8 +465,25 @@ fn regress_free_form_and_elliptical_fins_convert_and_fly() {
     assert!(((h - h_trapezoid) / h_trapezoid).abs() < 1e-8, "{h} against the trapezoid's {h_trapezoid}");
 
     let below = serde_json::json!([[0, 0], [0.12, -0.01], [0.12, 0.11], [0.06, 0.11], [0, 0]]);
-    let (flight, _) = fly(&with_fins("FreeFormFins", Some(below)));
+    let (flight, _) = fly(&with_fins("FreeFormFins", Some(below.clone())));
     assert_eq!(outline_of(&flight), (station, want));
+
+    // The same root over a boattail (Calisto's tail moved forward under the fins' chord) is drawn
+    // down along it: kept whole, each point's height above the root kept (ADR 0041 amendment).
+    let mut on_boattail = with_fins("FreeFormFins", Some(below));
+    for s in on_boattail.inputs["rocket"]["aerodynamic_surfaces"].as_array_mut().expect("surfaces") {
+        if s["type"] == "Tail" {
+            s["position_rocket_frame_xyz"][2] = serde_json::json!(-1.10);
+        }
+    }
+    let (flight, _) = fly(&on_boattail);
+    let (at, points) = outline_of(&flight);
+    assert_eq!(at, station);
+    let sheared = [[0.0, 0.0], [0.06, 0.115], [0.12, 0.12], [0.12, 0.0]];
+    assert_eq!(points.len(), 4, "{points:?}");
+    for (p, q) in points.iter().zip(sheared) {
+        assert!((p[0] - q[0]).abs() < 1e-15 && (p[1] - q[1]).abs() < 1e-15, "{points:?}");
+    }
 
     let (flight, _) = fly(&with_fins("EllipticalFins", None));
     let e = flight
