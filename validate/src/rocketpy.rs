@@ -434,6 +434,22 @@ impl Case {
             .iter()
             .map(|k| self.num_at(i, &format!("/{k}")))
             .collect::<Result<Vec<_>, _>>()?;
+        // In any axes I_11 + I_22 − I_33 = 2∫x₃² dm ≥ 0, and so round: RocketPy flies a tensor
+        // that breaks this unchecked (Halcyon's example gives I_33 = 70.074 beside 24.56), hpr
+        // refuses it, naming the case's own field rather than the converted flight's.
+        let diagonal = [inertia[0], inertia[1], inertia[2]];
+        for (k, name) in ["I_11", "I_22", "I_33"].iter().enumerate() {
+            let others = diagonal[(k + 1) % 3] + diagonal[(k + 2) % 3];
+            if diagonal[k] > others * (1.0 + 1e-9) {
+                return Err(self.field_err(
+                    &format!("/rocket/inertia_without_motor_about_own_cm_kgm2/{name}"),
+                    format!(
+                        "{} kg·m² exceeds the sum of the other two moments ({others} kg·m²): no body has it",
+                        diagonal[k]
+                    ),
+                ));
+            }
+        }
         let mass_override = MassOverrideSpec {
             mass_kg: self.num_at(rocket, "/mass_without_motor_kg")?,
             cg_station_m: station(self.num_at(rocket, "/center_of_mass_without_motor_m")?),

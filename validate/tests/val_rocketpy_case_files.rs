@@ -556,7 +556,8 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
 ///   used is flown, with a line saying why;
 /// - `flight_kwargs.max_time` (Lince's first flight stops under its canopy): hpr's time cap, and
 ///   the report compares RocketPy's last state with hpr's at that time; an argument with no
-///   hpr form is an error naming it.
+///   hpr form is an error naming it;
+/// - an inertia no rigid body has (Halcyon's) is refused naming the case's field.
 #[test]
 fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     let base = case("calisto");
@@ -573,6 +574,12 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     assert!(conv.inputs.iter().any(|i| i.input == "parachutes" && i.note.contains("Main")), "{:?}", conv.inputs);
     assert_eq!(conv.trigger_heights_m.len(), 1);
     hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    // An inertia no body has (Halcyon's example: I_33 = 70.074 kg·m² beside I_11 = I_22 = 24.56)
+    // is refused under the case's own field.
+    let mut impossible = base.clone();
+    impossible.inputs["rocket"]["inertia_without_motor_about_own_cm_kgm2"]["I_33"] = 70.074.into();
+    let err = impossible.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("/rocket/inertia_without_motor_about_own_cm_kgm2/I_33") && err.contains("no body"), "{err}");
     let mut smaller = base.clone();
     smaller.inputs["rocket"]["parachutes"][main]["cd_s_m2"] = 0.5.into();
     let err = smaller.convert(DragVariant::A, "calm").unwrap_err().to_string();
