@@ -55,6 +55,13 @@ pub const FIN_THICKNESS_M: f64 = 0.003;
 /// edges (ADR 0036).
 pub const FIN_CROSS_SECTION: CrossSectionSpec = CrossSectionSpec::Square;
 
+/// The conditions a parachute's trigger function may be recorded with (Camoes's reference case
+/// has the first two): the vertical speed below a value, m/s, and the centre of dry mass's
+/// height above or below one, above sea level (`z_asl_`, RocketPy's `y[2]`) or above the ground
+/// (`z_agl_`, its trigger's `h`), m.
+pub const TRIGGER_CONDITIONS: [&str; 5] =
+    ["vz_below_m_s", "z_asl_above_m", "z_agl_above_m", "z_asl_below_m", "z_agl_below_m"];
+
 /// Which drag the flight flies: RocketPy's `drag_variants` key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DragVariant {
@@ -539,8 +546,8 @@ impl Case {
         inputs.push(thrust_source);
 
         // Parachutes: 'apogee', a height above the ground on the way down, or conditions on the
-        // vertical speed and the height above sea level (a trigger function recorded in
-        // structured form: `vz_below_m_s`, `z_asl_above_m`).
+        // vertical speed and the height (a trigger function recorded in structured form, its
+        // conditions' keys `TRIGGER_CONDITIONS`).
         let elevation = self.num_at(env, "/elevation_m")?;
         let mut parachutes = Vec::new();
         let mut trigger_heights_m = Vec::new();
@@ -555,7 +562,20 @@ impl Case {
                     let h = n.as_f64().unwrap_or(f64::NAN);
                     (TriggerSpec::HeightM(h), Some(h), h)
                 }
-                Value::Object(o) if o.contains_key("vz_below_m_s") || o.contains_key("z_asl_above_m") => {
+                Value::Object(o)
+                    if o.get("type").and_then(Value::as_str) == Some("python_function")
+                        || TRIGGER_CONDITIONS.iter().any(|k| o.contains_key(*k)) =>
+                {
+                    // A condition hpr does not know would be left out, and the parachute flown
+                    // on the others: refused instead, as every number in the record is one.
+                    if let Some((key, _)) =
+                        o.iter().find(|(k, v)| v.is_number() && !TRIGGER_CONDITIONS.contains(&k.as_str()))
+                    {
+                        return Err(self.field_err(
+                            &format!("{path}/trigger/{key}"),
+                            format!("a condition hpr does not know (it knows {})", TRIGGER_CONDITIONS.join(", ")),
+                        ));
+                    }
                     let num = |key: &str| -> Result<Option<f64>, ValidateError> {
                         match o.get(key) {
                             None | Some(Value::Null) => Ok(None),
@@ -565,18 +585,43 @@ impl Case {
                                 .ok_or_else(|| self.field_err(&format!("{path}/trigger/{key}"), "not a number")),
                         }
                     };
-                    // RocketPy's heights are of the centre of dry mass above sea level, which it
-                    // starts at the site's elevation: z − elevation above its launch height,
-                    // raised below like the height triggers.
-                    let above = num("z_asl_above_m")?.map(|z| z - elevation);
-                    (
-                        TriggerSpec::Conditions {
-                            vertical_speed_below_m_s: num("vz_below_m_s")?,
-                            height_above_m: above,
-                        },
-                        above,
-                        f64::INFINITY,
-                    )
+                    // RocketPy's heights are of the centre of dry mass, above sea level (`y[2]`)
+                    // or above the ground (its trigger's `h`, y[2] − elevation): as heights above
+                    // its launch height, raised below like the height triggers.
+                    let height = |asl: &str, agl: &str| -> Result<Option<f64>, ValidateError> {
+                        match (num(asl)?, num(agl)?) {
+                            (Some(_), Some(_)) => {
+                                Err(self.field_err(&format!("{path}/trigger"), format!("both {asl} and {agl}")))
+                            }
+                            (z, h) => Ok(z.map(|z| z - elevation).or(h)),
+                        }
+                    };
+                    let vz = num("vz_below_m_s")?;
+                    let above = height("z_asl_above_m", "z_agl_above_m")?;
+                    match height("z_asl_below_m", "z_agl_below_m")? {
+                        // Descending (vz < 0) and below a height is RocketPy's own height trigger,
+                        // and hpr's.
+                        Some(below) if vz == Some(0.0) && above.is_none() => {
+                            (TriggerSpec::HeightM(below), Some(below), below)
+                        }
+                        Some(_) => {
+                            return Err(self.field_err(
+                                &format!("{path}/trigger"),
+                                "a height below a value has an hpr form only with vz_below_m_s 0 and no height above \
+                                 (descending through that height)",
+                            ))
+                        }
+                        None if vz.is_none() && above.is_none() => {
+                            return Err(
+                                self.field_err(&format!("{path}/trigger"), "a trigger function with no condition")
+                            )
+                        }
+                        None => (
+                            TriggerSpec::Conditions { vertical_speed_below_m_s: vz, height_above_m: above },
+                            above,
+                            f64::INFINITY,
+                        ),
+                    }
                 }
                 other => {
                     return Err(self.field_err(&format!("{path}/trigger"), format!("trigger {other} has no hpr form")))
@@ -771,6 +816,12 @@ impl Case {
                 | "terminate_on_apogee" => {}
                 "equations_of_motion" if v.as_str().is_none_or(|e| e == "standard") => {}
                 _ if v.is_null() => {}
+                // A second stage, or a flight after an event, goes on from another flight's state.
+                "initial_solution" => {
+                    return Err(
+                        self.field_err(&field, "a flight that starts from another flight's state has no hpr form")
+                    )
+                }
                 _ => return Err(self.field_err(&field, format!("{} has no hpr form", sources::describe(v)))),
             }
         }
@@ -969,10 +1020,18 @@ impl Case {
                     "the rows do not fill a grid of deployment levels by Mach numbers",
                 ));
             }
+            // hpr's air brakes follow a schedule; a controller of the flight's state (RocketPy's
+            // `controller_function` reading it) has none, and replaying the levels RocketPy's
+            // controller applied would fly RocketPy's flight, not the controller.
+            let closed_loop = b["controller_type"].as_str().filter(|c| c.replace(['-', '_', ' '], "") != "openloop");
             let schedule = b["schedule_unclamped_sampled_0p1s"]
                 .as_array()
-                .ok_or_else(|| {
-                    self.field_err(&format!("{path}/schedule_unclamped_sampled_0p1s"), "missing or not a list")
+                .ok_or_else(|| match closed_loop {
+                    Some(kind) => self.field_err(
+                        &format!("{path}/controller_type"),
+                        format!("a {kind:?} controller has no hpr form: hpr's air brakes follow a schedule of level against time (schedule_unclamped_sampled_0p1s)"),
+                    ),
+                    None => self.field_err(&format!("{path}/schedule_unclamped_sampled_0p1s"), "missing or not a list"),
                 })?
                 .iter()
                 .map(|p| match (p.get(0).and_then(Value::as_f64), p.get(1).and_then(Value::as_f64)) {

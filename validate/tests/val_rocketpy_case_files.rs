@@ -557,6 +557,8 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
 /// - `flight_kwargs.max_time` (Lince's first flight stops under its canopy): hpr's time cap, and
 ///   the report compares RocketPy's last state with hpr's at that time; an argument with no
 ///   hpr form is an error naming it;
+/// - a trigger function "descending and below a height" is RocketPy's height trigger, and a
+///   condition hpr does not know is refused (Faraday's and Valkyrie's mains);
 /// - an inertia no rigid body has (Halcyon's) is refused naming the case's field.
 #[test]
 fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
@@ -574,6 +576,34 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     assert!(conv.inputs.iter().any(|i| i.input == "parachutes" && i.note.contains("Main")), "{:?}", conv.inputs);
     assert_eq!(conv.trigger_heights_m.len(), 1);
     hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    // A trigger function recorded as "descending and below a height" (RocketPy's Faraday and
+    // Valkyrie examples write their mains so) is RocketPy's own height trigger: Calisto's main at
+    // 800 m AGL gives the same flight as its numeric trigger, whether the height is above sea
+    // level (2200 m, the site at 1400 m) or above the ground. A condition hpr does not know is
+    // refused, not left out (it was: the main opened at apogee).
+    let numeric = base.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    for below in [serde_json::json!({"z_asl_below_m": 2200.0}), serde_json::json!({"z_agl_below_m": 800.0})] {
+        let mut f = base.clone();
+        let mut trig = serde_json::json!({"type": "python_function", "rule": "y[5] < 0 and below", "vz_below_m_s": 0});
+        trig.as_object_mut().unwrap().extend(below.as_object().unwrap().clone());
+        f.inputs["rocket"]["parachutes"][main]["trigger"] = trig;
+        let conv = f.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(conv.flight.parachutes, numeric.flight.parachutes, "{below}");
+    }
+    for (trig, says) in [
+        (
+            serde_json::json!({"type": "python_function", "vz_below_m_s": 0, "height_below_m": 800}),
+            "/trigger/height_below_m",
+        ),
+        (serde_json::json!({"type": "python_function", "vz_below_m_s": -5, "z_agl_below_m": 800}), "descending"),
+        (serde_json::json!({"type": "python_function", "rule": "y[2] > 0"}), "no condition"),
+    ] {
+        let mut f = base.clone();
+        f.inputs["rocket"]["parachutes"][main]["trigger"] = trig.clone();
+        let err = f.convert(DragVariant::A, "calm").unwrap_err().to_string();
+        assert!(err.contains(&format!("/rocket/parachutes/{main}")) && err.contains(says), "{trig}: {err}");
+    }
+
     // An inertia no body has (Halcyon's example: I_33 = 70.074 kg·m² beside I_11 = I_22 = 24.56)
     // is refused under the case's own field.
     let mut impossible = base.clone();
@@ -626,6 +656,6 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     bad["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0]);
     std::fs::write(&path, bad.to_string()).unwrap();
     let err = Case::load(&path).unwrap().convert(DragVariant::A, "calm").unwrap_err().to_string();
-    assert!(err.contains("flight_kwargs.initial_solution") && err.contains("no hpr form"), "{err}");
+    assert!(err.contains("flight_kwargs.initial_solution") && err.contains("another flight's state"), "{err}");
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -157,6 +157,14 @@ fn val_rocketpy_camoes_air_brakes_apply_rocketpys_levels() {
         let (l, m, cd) = (row[0].as_f64().unwrap(), row[1].as_f64().unwrap(), row[2].as_f64().unwrap());
         assert_eq!(b.cd(l, m), cd, "level {l}, Mach {m}");
     }
+    // A controller of the flight's state (RocketPy's air-brakes guide example, as its Red
+    // example flies it) has no schedule to fly: refused, and said why.
+    let mut closed = c.clone();
+    let brakes = closed.inputs["rocket"]["air_brakes"].as_object_mut().unwrap();
+    brakes.remove("schedule_unclamped_sampled_0p1s");
+    brakes.insert("controller_type".into(), "closed_loop".into());
+    let err = closed.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("/rocket/air_brakes/controller_type") && err.contains("schedule"), "{err}");
 }
 
 /// Camoes's drogue trigger, "vz < 5 m/s and z > 300 m ASL" on the way up, fires where hpr's
