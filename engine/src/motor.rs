@@ -427,23 +427,8 @@ impl PropellantTable {
             if let Some(i) = md.iter().position(|&x| x > 0.0) {
                 return Err(invalid(format!("propellant.table.mass_flow_kg_s[{i}]"), "must not be positive"));
             }
-            for i in 0..n - 1 {
-                let secant = (mass_kg[i + 1] - mass_kg[i]) / (t_s[i + 1] - t_s[i]);
-                let ok = if secant == 0.0 {
-                    md[i] == 0.0 && md[i + 1] == 0.0
-                } else {
-                    let (a, b) = (md[i] / secant, md[i + 1] / secant);
-                    a * a + b * b <= 9.0
-                };
-                if !ok {
-                    return Err(invalid(
-                        format!("propellant.table.mass_flow_kg_s[{i}]"),
-                        format!(
-                            "{} and {} kg/s do not fit the masses' fall of {secant} kg/s between t = {} and {} s (the mass would rise between samples)",
-                            md[i], md[i + 1], t_s[i], t_s[i + 1]
-                        ),
-                    ));
-                }
+            if let Err((i, why)) = flows_fit_masses(&t_s, &mass_kg, md) {
+                return Err(invalid(format!("propellant.table.mass_flow_kg_s[{i}]"), why));
             }
         }
         match &inertia {
@@ -1233,6 +1218,34 @@ fn hermite(s: f64, h: f64, (m0, d0): (f64, f64), (m1, d1): (f64, f64)) -> f64 {
     let s2 = s * s;
     let s3 = s2 * s;
     (2.0 * s3 - 3.0 * s2 + 1.0) * m0 + (s3 - 2.0 * s2 + s) * h * d0 + (-2.0 * s3 + 3.0 * s2) * m1 + (s3 - s2) * h * d1
+}
+
+/// Whether a propellant table's mass flows fit its masses: on each interval the two end flows,
+/// over the masses' secant, must lie within the disc of radius 3 (a zero secant needs zero
+/// flows), or the Hermite mass between the samples would rise (Fritsch and Carlson 1980; ADR
+/// 0015). The first interval
+/// where they do not, and why.
+pub fn flows_fit_masses(t_s: &[f64], mass_kg: &[f64], mdot_kg_s: &[f64]) -> Result<(), (usize, String)> {
+    let md = mdot_kg_s;
+    for i in 0..t_s.len().min(mass_kg.len()).min(md.len()).saturating_sub(1) {
+        let secant = (mass_kg[i + 1] - mass_kg[i]) / (t_s[i + 1] - t_s[i]);
+        let ok = if secant == 0.0 {
+            md[i] == 0.0 && md[i + 1] == 0.0
+        } else {
+            let (a, b) = (md[i] / secant, md[i + 1] / secant);
+            a * a + b * b <= 9.0
+        };
+        if !ok {
+            return Err((
+                i,
+                format!(
+                    "{} and {} kg/s do not fit the masses' fall of {secant} kg/s between t = {} and {} s (the mass would rise between samples)",
+                    md[i], md[i + 1], t_s[i], t_s[i + 1]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -237,7 +237,10 @@ pub fn compare(case: &str, variant: &str, wind: &str, results: &Value, m: &Measu
                     };
                     (Some(d), if t != 0.0 { Some(100.0 * d / t.abs()) } else { None }, v)
                 }
-                _ => (None, None, if scored { Verdict::Fail } else { Verdict::Missing }),
+                // RocketPy has no value where its flight never got there (a flight stopped at
+                // `max_time` before apogee has none): nothing to compare. hpr's missing one that
+                // RocketPy has is a failure where the row is scored.
+                _ => (None, None, if scored && theirs.is_some() { Verdict::Fail } else { Verdict::Missing }),
             };
             Row {
                 metric,

@@ -90,7 +90,8 @@ impl DragVariant {
 }
 
 /// A converted motor, where its thrust came from, and RocketPy's curve as used (s, N).
-type MotorParts = (MotorSpec, InputSource, Vec<(f64, f64)>);
+/// The motor, where its thrust came from, RocketPy's curve as used, and any other line about it.
+type MotorParts = (MotorSpec, InputSource, Vec<(f64, f64)>, Option<InputSource>);
 
 /// A RocketPy case, read.
 #[derive(Clone, Debug)]
@@ -133,6 +134,9 @@ pub struct Converted {
     /// Whether the environment flown is a weather profile (`real`: a table atmosphere and wind
     /// against height) or RocketPy's standard atmosphere with a constant wind.
     pub weather: Weather,
+    /// RocketPy's flight ends at its apogee (`terminate_on_apogee`): hpr flies on, and its
+    /// measures stop there as RocketPy's do.
+    pub ends_at_apogee: bool,
 }
 
 /// What air a converted flight flies.
@@ -193,6 +197,16 @@ impl Case {
         let env = doc["environments"]
             .get(environment)
             .ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
+        // The flight's arguments first: one with no hpr form (a flight from another's state)
+        // is the reason a case cannot fly, whatever else it lacks.
+        let settings = self.flight_settings(doc)?;
+        // hpr's thrust, centre of mass and centres of pressure lie on the axis: RocketPy's
+        // eccentricities (`add_cm_eccentricity`, `add_cp_eccentricity`,
+        // `add_thrust_eccentricity`), under whatever key a record keeps them, are refused rather
+        // than flown as zero.
+        if let Some((field, v)) = nonzero_under(rocket, "/rocket", &|k| k.contains("eccentricit")) {
+            return Err(self.field_err(&field, format!("an eccentricity of {v} m has no hpr form: hpr's thrust, centre of mass and centres of pressure lie on the axis")));
+        }
         let sigma = match self.str_at(rocket, "/coordinate_system_orientation")? {
             "tail_to_nose" => 1.0,
             "nose_to_tail" => -1.0,
@@ -541,9 +555,10 @@ impl Case {
             ..Default::default()
         };
 
-        let (motor, thrust_source, rocketpy_points) = self.motor(&rocket["motor"], nozzle_station)?;
+        let (motor, thrust_source, rocketpy_points, motor_note) = self.motor(&rocket["motor"], nozzle_station)?;
         let thrust_index = inputs.len();
         inputs.push(thrust_source);
+        inputs.extend(motor_note);
 
         // Parachutes: 'apogee', a height above the ground on the way down, or conditions on the
         // vertical speed and the height (a trigger function recorded in structured form, its
@@ -629,9 +644,33 @@ impl Case {
             };
             trigger_heights_m.push(h);
             rank.push(r);
+            let cd_s = self.num_at(p, "/cd_s_m2")?;
+            // RocketPy adds an air mass k_a ρ (2/3)π R² H to the descent (`Parachute`, its
+            // `radius` by default √(C_D·S/(1.4π)) and `height` the radius); hpr flies none
+            // (ADR 0010), which its comparison tolerates at the default size. A size the case
+            // gives is said to be left out.
+            let cd_r = p["drag_coefficient_for_radius"].as_f64().unwrap_or(1.4);
+            let r0 = (cd_s / (cd_r * std::f64::consts::PI)).sqrt();
+            if let (Some(r), h) = (p["radius_m"].as_f64(), p["height_m"].as_f64()) {
+                let h = h.unwrap_or(r);
+                if (r / r0 - 1.0).abs() > 1e-6 || (h / r - 1.0).abs() > 1e-6 {
+                    let k_a = p["added_mass_coefficient"].as_f64().unwrap_or(1.0);
+                    let air_mass = |r: f64, h: f64| k_a * 1.225 * (2.0 / 3.0) * std::f64::consts::PI * r * r * h;
+                    inputs.push(InputSource {
+                        input: "parachutes",
+                        file: None,
+                        note: format!(
+                            "parachutes[{k}] is {r} m by {h} m (RocketPy's default for its C_D·S: {r0:.4} m): RocketPy's added air mass, {:.3} kg at sea level against the default's {:.3} kg, is not flown (ADR 0010)",
+                            air_mass(r, h),
+                            air_mass(r0, r0)
+                        ),
+                        check: None,
+                    });
+                }
+            }
             parachutes.push(ParachuteSpec {
                 name: self.str_at(p, "/name")?.to_string(),
-                cd_s_m2: self.num_at(p, "/cd_s_m2")?,
+                cd_s_m2: cd_s,
                 trigger,
                 lag_s: self.num_at(p, "/lag_s")?,
             });
@@ -682,14 +721,28 @@ impl Case {
         }
 
         let (environment, weather) = self.environment(env)?;
+        // RocketPy's `Flight` defaults where the case leaves them out: 80° and 90°, said so.
+        let mut angle = |key: &str, default: f64| -> Result<f64, ValidateError> {
+            match doc["flight_kwargs"].get(key) {
+                None | Some(Value::Null) => {
+                    inputs.push(InputSource {
+                        input: "launch",
+                        file: None,
+                        note: format!("flight_kwargs.{key} not given: RocketPy's default, {default}°"),
+                        check: None,
+                    });
+                    Ok(default)
+                }
+                Some(_) => self.num_at(doc, &format!("/flight_kwargs/{key}")),
+            }
+        };
         let launch = LaunchSpec {
             rail_length_m: rail_length,
-            inclination_deg: self.num_at(doc, "/flight_kwargs/inclination")?,
-            heading_deg: self.num_at(doc, "/flight_kwargs/heading")?,
+            inclination_deg: angle("inclination", 80.0)?,
+            heading_deg: angle("heading", 90.0)?,
             friction: 0.0,
         };
         let air_brakes = self.air_brakes(rocket)?;
-        let settings = self.flight_settings(doc)?;
         let mut flight = Flight {
             rocket: RocketSpec {
                 components,
@@ -782,6 +835,7 @@ impl Case {
             trigger_heights_m,
             trigger_lift_m: lift,
             weather,
+            ends_at_apogee: doc["flight_kwargs"]["terminate_on_apogee"].as_bool() == Some(true),
         })
     }
 
@@ -1122,6 +1176,7 @@ impl Case {
         let (thrust, source) = self.thrust(m, &rocketpy_points, burn_start)?;
         let class = self.str_at(m, "/class")?;
         let mut table = None;
+        let mut motor_note = None;
         let (grains, propellant_mass_kg, length_m, diameter_m, propellant_cg_m) = match class {
             "SolidMotor" => (
                 Some(GrainsSpec {
@@ -1150,7 +1205,9 @@ impl Case {
             ),
             _ => {
                 let burn_s = rocketpy_points.last().map_or(0.0, |p| p.0);
-                table = Some(self.propellant_table(m, a, &fwd, burn_start, burn_s)?);
+                let (spec, note) = self.propellant_table(m, a, &fwd, burn_start, burn_s)?;
+                table = Some(spec);
+                motor_note = note;
                 (None, None, None, None, None)
             }
         };
@@ -1175,6 +1232,7 @@ impl Case {
             },
             source,
             rocketpy_points,
+            motor_note,
         ))
     }
 
@@ -1192,7 +1250,7 @@ impl Case {
         fwd: &dyn Fn(f64) -> f64,
         burn_start: f64,
         burn_s: f64,
-    ) -> Result<PropellantTableSpec, ValidateError> {
+    ) -> Result<(PropellantTableSpec, Option<InputSource>), ValidateError> {
         let ts = &m["timeseries_motor_frame"];
         let col = |k: &str, required: bool| -> Result<Option<Vec<f64>>, ValidateError> {
             let field = format!("rocket.motor.timeseries_motor_frame.{k}");
@@ -1265,7 +1323,27 @@ impl Case {
                 v.push([floor(it, i11[k], "I_11_about_motor_cm_kgm2")?, floor(ia, i33[k], "I_33_kgm2")?]);
             }
         }
-        Ok(spec)
+        // RocketPy keeps a motor's mass flow apart from its propellant mass and need not make
+        // them agree (its SEB example's liquid motor gives −1.73 kg/s at ignition where the mass
+        // falls by 0.57 kg/s); a flow the masses cannot have is not flown, and hpr takes the flow
+        // from the masses, as where a case gives none. RocketPy uses its flow in the jet's
+        // damping alone.
+        let mut note = None;
+        if let Some(flow) = spec.mass_flow_kg_s.as_deref() {
+            if let Err((i, why)) = hpr_engine::motor::flows_fit_masses(&spec.t_s, &spec.mass_kg, flow) {
+                note = Some(InputSource {
+                    input: "motor",
+                    file: None,
+                    note: format!(
+                        "rocket.motor.timeseries_motor_frame.mass_flow_rate_kg_s[{i}] (t = {} s after ignition): {why}; the flow is taken from the propellant masses",
+                        spec.t_s[i]
+                    ),
+                    check: None,
+                });
+                spec.mass_flow_kg_s = None;
+            }
+        }
+        Ok((spec, note))
     }
 
     /// A keyword of the motor's constructor, or of the example's literal motor inputs.
@@ -1376,5 +1454,27 @@ impl Case {
             ThrustFile::Csv => ThrustSpec::Csv(text),
         };
         Ok((spec, InputSource { input: "thrust", file: Some(rel.to_string()), note, check: None }))
+    }
+}
+
+/// The first number under `v` (its path below `path`, and its value) whose key `pick` takes and
+/// which is not zero.
+fn nonzero_under(v: &Value, path: &str, pick: &dyn Fn(&str) -> bool) -> Option<(String, f64)> {
+    match v {
+        Value::Object(o) => o.iter().find_map(|(k, x)| {
+            let here = format!("{path}/{k}");
+            match x.as_f64() {
+                Some(n) if pick(k) || pick(path) => (n != 0.0).then_some((here, n)),
+                _ => nonzero_under(x, &here, pick),
+            }
+        }),
+        Value::Array(a) => a.iter().enumerate().find_map(|(i, x)| {
+            let here = format!("{path}/{i}");
+            match x.as_f64() {
+                Some(n) if pick(path) => (n != 0.0).then_some((here, n)),
+                _ => nonzero_under(x, &here, pick),
+            }
+        }),
+        _ => None,
     }
 }

@@ -559,7 +559,9 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
 ///   hpr form is an error naming it;
 /// - a trigger function "descending and below a height" is RocketPy's height trigger, and a
 ///   condition hpr does not know is refused (Faraday's and Valkyrie's mains);
-/// - an inertia no rigid body has (Halcyon's) is refused naming the case's field.
+/// - an inertia no rigid body has (Halcyon's) is refused naming the case's field, and so are
+///   RocketPy's eccentricities; a launch angle left out is RocketPy's default, and a parachute
+///   size the case gives is said to fly without RocketPy's added air mass.
 #[test]
 fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     let base = case("calisto");
@@ -603,6 +605,51 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
         let err = f.convert(DragVariant::A, "calm").unwrap_err().to_string();
         assert!(err.contains(&format!("/rocket/parachutes/{main}")) && err.contains(says), "{trig}: {err}");
     }
+
+    // RocketPy's eccentricities have no hpr form, under whatever key they are kept: refused,
+    // not flown as zero (they were, 5 % high on a test Calisto); zero ones change nothing.
+    let mut off_axis = base.clone();
+    off_axis.inputs["rocket"]["eccentricity"] =
+        serde_json::json!({"cp_eccentricity_x": 0.0, "thrust_eccentricity_y": 0.01});
+    let err = off_axis.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("/rocket/eccentricity/thrust_eccentricity_y") && err.contains("no hpr form"), "{err}");
+    off_axis.inputs["rocket"]["eccentricity"]["thrust_eccentricity_y"] = 0.0.into();
+    assert_eq!(off_axis.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}")).flight, numeric.flight);
+
+    // RocketPy's flight ended at apogee (`terminate_on_apogee`, its SEB example): hpr flies on,
+    // and its measures end there too (its maxima were its whole flight's, descent included).
+    let whole = hpr_validate::measure::fly(&numeric).unwrap_or_else(|e| panic!("{e}"));
+    let mut to_apogee = base.clone();
+    to_apogee.inputs["flight_kwargs"]["terminate_on_apogee"] = true.into();
+    let conv = to_apogee.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert!(conv.ends_at_apogee && !numeric.ends_at_apogee);
+    let up = hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((up.apogee_agl_m, up.max_speed_m_s), (whole.apogee_agl_m, whole.max_speed_m_s));
+    assert!(whole.impact_time_s.is_some() && up.impact_time_s.is_none(), "{:?}", up.impact_time_s);
+
+    // A launch angle left out is RocketPy's `Flight` default (80°, 90°), said so.
+    let mut unaimed = base.clone();
+    let kwargs = unaimed.inputs["flight_kwargs"].as_object_mut().unwrap();
+    kwargs.remove("inclination");
+    kwargs.remove("heading");
+    let conv = unaimed.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((conv.flight.launch.inclination_deg, conv.flight.launch.heading_deg), (80.0, 90.0));
+    assert_eq!(conv.inputs.iter().filter(|i| i.input == "launch" && i.note.contains("RocketPy's default")).count(), 2);
+
+    // A parachute of a size the case gives is flown without RocketPy's added air mass, said so;
+    // at RocketPy's default size nothing is said.
+    assert!(!numeric.inputs.iter().any(|i| i.note.contains("added air mass")));
+    let mut sized = base.clone();
+    sized.inputs["rocket"]["parachutes"][drogue]["radius_m"] = 1.5.into();
+    sized.inputs["rocket"]["parachutes"][drogue]["height_m"] = 1.5.into();
+    let conv = sized.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        conv.inputs.iter().any(|i| i.input == "parachutes"
+            && i.note.contains(&format!("parachutes[{drogue}]"))
+            && i.note.contains("added air mass")),
+        "{:?}",
+        conv.inputs
+    );
 
     // An inertia no body has (Halcyon's example: I_33 = 70.074 kg·m² beside I_11 = I_22 = 24.56)
     // is refused under the case's own field.
@@ -652,6 +699,18 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
         let r = cmp.rows.iter().find(|r| r.metric == metric).unwrap();
         assert_eq!(r.diff_abs, Some(0.0), "{metric}: {r:?}");
     }
+    // Stopped before its apogee, RocketPy has no apogee: the row has nothing to compare, and is
+    // no failure of hpr's; a value hpr lacks where RocketPy has one still is.
+    let no_apogee = serde_json::json!({"terminated_by_impact": false, "impact_time_s": 100.0, "apogee_m_agl": null});
+    let mut unreached = m.clone();
+    unreached.apogee_agl_m = None;
+    let row = |results: &serde_json::Value, m: &hpr_validate::measure::Measured| {
+        let cmp = hpr_validate::report::compare("calisto", "a_calm", "calm", results, m);
+        cmp.rows.into_iter().find(|r| r.metric == "apogee_m_agl").unwrap().verdict
+    };
+    assert_eq!(row(&no_apogee, &unreached), hpr_validate::report::Verdict::Missing);
+    let apogee = serde_json::json!({"terminated_by_impact": false, "impact_time_s": 100.0, "apogee_m_agl": 3000.0});
+    assert_eq!(row(&apogee, &unreached), hpr_validate::report::Verdict::Fail);
     let mut bad = doc.clone();
     bad["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0]);
     std::fs::write(&path, bad.to_string()).unwrap();

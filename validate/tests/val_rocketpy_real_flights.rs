@@ -132,6 +132,20 @@ fn val_rocketpy_defiance_table_motor_has_rocketpys_mass_properties() {
         assert!((cg - z[k]).abs() < 1e-9, "t = {}: centre {cg} vs {}", t[k], z[k]);
         assert!((inertia - i11[k]).abs() < 1e-9 * i11[k], "t = {}: I_11 {inertia} vs {}", t[k], i11[k]);
     }
+    assert!(conv.flight.motors[0].propellant_table.as_ref().unwrap().mass_flow_kg_s.is_some());
+    // A mass flow its masses cannot have (RocketPy's SEB example: −1.73 kg/s at ignition where
+    // the mass falls by 0.57 kg/s) is not flown, and said so: the flow comes from the masses.
+    let mut inconsistent = c.clone();
+    inconsistent.inputs["rocket"]["motor"]["timeseries_motor_frame"]["mass_flow_rate_kg_s"][0] = (-10.0).into();
+    let conv = inconsistent.convert(DragVariant::A, "calm").expect("converts");
+    assert!(conv.flight.motors[0].propellant_table.as_ref().unwrap().mass_flow_kg_s.is_none());
+    let note = conv.inputs.iter().find(|i| i.input == "motor").expect("a line about the flow");
+    assert!(
+        note.note.contains("mass_flow_rate_kg_s[0]") && note.note.contains("from the propellant masses"),
+        "{}",
+        note.note
+    );
+    conv.flight.build().expect("builds");
 }
 
 /// Camoes's air brakes apply RocketPy's levels: at every controller tick RocketPy recorded in
