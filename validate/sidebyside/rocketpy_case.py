@@ -98,11 +98,26 @@ def motor(case):
         return GenericMotor(**kw)
     if cls in ("HybridMotor", "LiquidMotor"):
         tanks = kw.pop("tanks", [])
-        mot = HybridMotor(**kw) if cls == "HybridMotor" else LiquidMotor(**kw)
+        make = HybridMotor if cls == "HybridMotor" else LiquidMotor
+        mot = make(**_accepted(make, kw, "rocket.motor.constructor_kwargs"))
         for i, t in enumerate(tanks):
             mot.add_tank(tank(t, f"rocket.motor.constructor_kwargs.tanks[{i}]"), t["add_tank_position"])
         return mot
     raise Unsupported("rocket.motor.class", f"{cls!r} is not a motor class this builder knows")
+
+
+def _accepted(make, kw, path):
+    """The keywords `make` takes: a record may keep notes beside a constructor's arguments
+    (Hedy's tanks' CoolProp densities), which the constructor would refuse; each left out is said
+    on standard error."""
+    import inspect
+
+    takes = inspect.signature(make).parameters
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in takes.values()):
+        return kw
+    for k in sorted(set(kw) - set(takes)):
+        print(f"rocketpy_case: {path}.{k} is not an argument of {make.__name__}: left out", file=sys.stderr)
+    return {k: v for k, v in kw.items() if k in takes}
 
 
 def tank(t, path):
@@ -234,15 +249,31 @@ def rocket(case, variant, tmpdir):
     return rk
 
 
+# A recorded trigger function's conditions, as the converter reads them
+# (`rocketpy.rs`, TRIGGER_CONDITIONS): each a test on RocketPy's trigger arguments (p, h, y),
+# h the height above the ground and y[2] above sea level, y[5] the vertical speed.
+CONDITIONS = {
+    "vz_below_m_s": lambda v: lambda p, h, y: y[5] < v,
+    "z_asl_above_m": lambda v: lambda p, h, y: y[2] > v,
+    "z_agl_above_m": lambda v: lambda p, h, y: h > v,
+    "z_asl_below_m": lambda v: lambda p, h, y: y[2] < v,
+    "z_agl_below_m": lambda v: lambda p, h, y: h < v,
+}
+
+
 def trigger(t, path):
-    """A parachute trigger: "apogee", a height above ground on descent, or a recorded condition
-    on the vertical speed and the height above sea level."""
+    """A parachute trigger: "apogee", a height above ground on descent, or a recorded function:
+    every condition it records, all holding."""
     if isinstance(t, str) or isinstance(t, (int, float)):
         return t
-    if isinstance(t, dict) and "vz_below_m_s" in t and "z_asl_above_m" in t:
-        vz, z = float(t["vz_below_m_s"]), float(t["z_asl_above_m"])
-        return lambda p, h, y: y[5] < vz and y[2] > z
-    raise Unsupported(path, "a trigger that is neither apogee, a height nor a recorded speed/height condition")
+    if isinstance(t, dict):
+        unknown = [k for k, v in t.items() if isinstance(v, (int, float)) and k not in CONDITIONS]
+        tests = [CONDITIONS[k](float(v)) for k, v in t.items() if k in CONDITIONS and v is not None]
+        if tests and not unknown:
+            return lambda p, h, y: all(c(p, h, y) for c in tests)
+        if unknown:
+            raise Unsupported(f"{path}.{unknown[0]}", "a condition this builder does not know")
+    raise Unsupported(path, "a trigger that is neither apogee, a height nor a recorded condition")
 
 
 def air_brakes(rk, ab):

@@ -150,8 +150,11 @@ def main():
                     out["rocketpy_variant"] = v
                 flight_path = os.path.join(dump, f"{name}_{hv}.flight.json")
                 if not os.path.exists(flight_path):
+                    # The converter's line for this case and variant (it writes one per flight
+                    # it could not convert, `<case> <variant>: not converted: why`).
+                    why = [l for l in conv.stderr.splitlines() if l.startswith(f"{name} {hv}:")]
                     out["error"] = {"side": "hpr", "reason": "hpr-validate did not convert this case and variant",
-                                    "converter": conv.stderr.strip()[-400:]}
+                                    "converter": (why[0] if why else conv.stderr.strip())[-400:]}
                     print(json.dumps(out), flush=True)
                     continue
                 rp = subprocess.run([py, "-W", "ignore", os.path.join(HERE, "rocketpy_case.py"), "--inputs", inputs,
