@@ -645,6 +645,19 @@ impl Case {
             trigger_heights_m.push(h);
             rank.push(r);
             let cd_s = self.num_at(p, "/cd_s_m2")?;
+            // RocketPy's trigger sees a pressure with random noise (`noise`: bias, deviation,
+            // correlation); hpr's triggers see the flight as it is, so noise is said to be left out.
+            let noise = p["noise_bias_std_corr"]
+                .as_array()
+                .or_else(|| p.pointer("/constructor_kwargs/noise").and_then(Value::as_array));
+            if noise.is_some_and(|n| n.iter().any(|x| x.as_f64().is_some_and(|x| x != 0.0))) {
+                inputs.push(InputSource {
+                    input: "parachutes",
+                    file: None,
+                    note: format!("parachutes[{k}]'s trigger noise {} is RocketPy's random pressure noise: not flown (hpr's trigger sees no noise)", serde_json::Value::Array(noise.cloned().unwrap_or_default())),
+                    check: None,
+                });
+            }
             // RocketPy adds an air mass k_a ρ (2/3)π R² H to the descent (`Parachute`, its
             // `radius` by default √(C_D·S/(1.4π)) and `height` the radius); hpr flies none
             // (ADR 0010), which its comparison tolerates at the default size. A size the case
@@ -1177,6 +1190,17 @@ impl Case {
         let class = self.str_at(m, "/class")?;
         let mut table = None;
         let mut motor_note = None;
+        // RocketPy's grains may burn at their cores alone (`only_radial_burn`, as Halcyon's
+        // hybrid's do); hpr's burn at their ends as well, which moves only the propellant's
+        // inertia (on Calisto's grains the apogee by 0.05 m): flown so, and said.
+        if a["only_radial_burn"].as_bool() == Some(true) {
+            motor_note = Some(InputSource {
+                input: "motor",
+                file: None,
+                note: "RocketPy's grains burn only at their cores (only_radial_burn); hpr's burn at their ends as well, which changes the propellant's inertia, not its mass".into(),
+                check: None,
+            });
+        }
         let (grains, propellant_mass_kg, length_m, diameter_m, propellant_cg_m) = match class {
             "SolidMotor" => (
                 Some(GrainsSpec {
@@ -1226,7 +1250,11 @@ impl Case {
                 grains,
                 propellant_table: table,
                 nozzle_exit_radius_m: self.num_at(a, "/nozzle_radius")?,
-                reference_pressure_pa: None,
+                // RocketPy's pressure thrust, (p_ref − p)·A_nozzle, where the motor names p_ref
+                // (`Motor.reference_pressure`); hpr's is the same term.
+                reference_pressure_pa: a["reference_pressure"]
+                    .as_f64()
+                    .or_else(|| self.motor_kwarg(m, "reference_pressure").and_then(Value::as_f64)),
                 total_impulse_ns: None,
                 thrust_factor: 1.0,
             },

@@ -651,6 +651,20 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
         conv.inputs
     );
 
+    // What the audit of the fields the converter did not read found to be dropped silently where
+    // a case gives it: a pressure reference for the thrust is flown (hpr has RocketPy's term);
+    // trigger noise and grains burning at their cores alone are said to be left out.
+    assert_eq!(numeric.flight.motors[0].reference_pressure_pa, None);
+    let mut more = base.clone();
+    more.inputs["rocket"]["motor"]["rocketpy_attrs"]["reference_pressure"] = 101_325.0.into();
+    more.inputs["rocket"]["motor"]["rocketpy_attrs"]["only_radial_burn"] = true.into();
+    more.inputs["rocket"]["parachutes"][drogue]["noise_bias_std_corr"] = serde_json::json!([0, 8.3, 0.5]);
+    let conv = more.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(conv.flight.motors[0].reference_pressure_pa, Some(101_325.0));
+    assert!(conv.inputs.iter().any(|i| i.input == "motor" && i.note.contains("only_radial_burn")), "{:?}", conv.inputs);
+    assert!(conv.inputs.iter().any(|i| i.input == "parachutes" && i.note.contains("noise")), "{:?}", conv.inputs);
+    assert!(!numeric.inputs.iter().any(|i| i.note.contains("noise") || i.note.contains("only_radial_burn")));
+
     // An inertia no body has (Halcyon's example: I_33 = 70.074 kg·m² beside I_11 = I_22 = 24.56)
     // is refused under the case's own field.
     let mut impossible = base.clone();
