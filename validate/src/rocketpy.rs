@@ -232,17 +232,16 @@ impl Case {
         // massless and carry no normal force (rocket.rs: body lift is not modeled), so they only
         // give the airframe a body from the nose's base to the nozzle, where the rail guides sit.
         let mut placed: Vec<(f64, ComponentSpec)> = Vec::new();
-        let mut tails: Vec<(f64, f64, f64, f64)> = Vec::new(); // station, length, fore r, aft r
-                                                               // Where the body narrows (boattails), fore and aft stations: a free-form fin's root may
-                                                               // be drawn down along one (outline.rs).
-        let mut narrowing: Vec<(f64, f64)> = Vec::new();
+        // The tails first (station, length, fore radius, aft radius): a free-form fin's root may
+        // be drawn down along a boattail under it (outline.rs).
+        let mut tails: Vec<(f64, f64, f64, f64)> = Vec::new();
         for s in surfaces.iter().filter(|s| s["type"] == "Tail") {
-            let (fore, aft) = (s["top_radius"].as_f64(), s["bottom_radius"].as_f64());
-            if let (Some(fore), Some(aft), Some(len), Ok(z)) = (fore, aft, s["length"].as_f64(), z_of(s)) {
-                if fore > aft {
-                    narrowing.push((station(z), station(z) + len));
-                }
-            }
+            tails.push((
+                station(z_of(s)?),
+                self.num_at(s, "/length")?,
+                self.num_at(s, "/top_radius")?,
+                self.num_at(s, "/bottom_radius")?,
+            ));
         }
         let mut nose_end = 0.0;
         for (i, s) in surfaces.iter().enumerate() {
@@ -352,8 +351,9 @@ impl Case {
                             let (x_min, x_max) = points
                                 .iter()
                                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[0]), hi.max(p[0])));
-                            let body_narrows =
-                                narrowing.iter().any(|&(fore, aft)| fore < at + x_max && aft > at + x_min);
+                            let body_narrows = tails.iter().any(|&(t, len, fore_r, aft_r)| {
+                                fore_r > aft_r && t < at + x_max && t + len > at + x_min
+                            });
                             let outline = crate::outline::hpr_outline(&points, body_narrows)
                                 .map_err(|reason| self.field_err(&field, reason))?;
                             ComponentSpec::FreeFormFinSet(fin_set!(FreeFormFinSetSpec {
@@ -364,14 +364,8 @@ impl Case {
                     };
                     placed.push((at, component));
                 }
-                Some("Tail") => {
-                    tails.push((
-                        at,
-                        self.num_at(s, "/length")?,
-                        self.num_at(s, "/top_radius")?,
-                        self.num_at(s, "/bottom_radius")?,
-                    ));
-                }
+                // Read above, with the other tails.
+                Some("Tail") => {}
                 other => {
                     return Err(
                         self.field_err(&format!("{path}/type"), format!("surface {other:?} has no hpr component"))

@@ -31,6 +31,16 @@ fn case(name: &str) -> Case {
     Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// The index of the case's first aerodynamic surface of RocketPy type `kind`.
+fn surface_index(c: &Case, kind: &str) -> usize {
+    c.inputs["rocket"]["aerodynamic_surfaces"]
+        .as_array()
+        .expect("surfaces")
+        .iter()
+        .position(|s| s["type"] == kind)
+        .unwrap_or_else(|| panic!("{} has no {kind}", c.name))
+}
+
 fn convert(name: &str, drag: DragVariant) -> Converted {
     case(name).convert(drag, "calm").unwrap_or_else(|e| panic!("{name} {}: {e}", drag.key()))
 }
@@ -397,19 +407,15 @@ fn regress_convert_writes_every_flight_of_an_unseen_folder() {
 ///   form, polygon integrals), so their coefficients may differ by rounding, which the adaptive
 ///   steps can carry into the trajectory at the tolerance's scale (1e-8 relative): the apogees
 ///   must agree to 1e-8 relative (measured equal, bit for bit).
-/// - The part of an outline inside the body (a root that follows a boattail below y = 0) is cut
-///   off at y = 0 (ADR 0041): the same trapezoid again.
+/// - The part of an outline below y = 0 where the body does not narrow is inside it, and is cut
+///   off (ADR 0041): the same trapezoid again; over a boattail the same root is drawn down along
+///   it, and the whole outline flies (its amendment).
 /// - Elliptical fins keep their root chord and span.
 /// - An outline that never reaches the body is a line naming the field, not a flight.
 #[test]
 fn regress_free_form_and_elliptical_fins_convert_and_fly() {
     let base = case("calisto");
-    let fins = base.inputs["rocket"]["aerodynamic_surfaces"]
-        .as_array()
-        .expect("surfaces")
-        .iter()
-        .position(|s| s["type"] == "TrapezoidalFins")
-        .expect("calisto has trapezoidal fins");
+    let fins = surface_index(&base, "TrapezoidalFins");
     let with_fins = |kind: &str, outline: Option<serde_json::Value>| {
         let mut c = base.clone();
         let s = &mut c.inputs["rocket"]["aerodynamic_surfaces"][fins];
@@ -516,12 +522,7 @@ fn regress_free_form_and_elliptical_fins_convert_and_fly() {
 fn regress_nose_kinds_are_rocketpys_profiles() {
     use hpr_service::wire::{ComponentSpec, NoseShapeSpec};
     let base = case("calisto");
-    let nose = base.inputs["rocket"]["aerodynamic_surfaces"]
-        .as_array()
-        .expect("surfaces")
-        .iter()
-        .position(|s| s["type"] == "NoseCone")
-        .expect("a nose");
+    let nose = surface_index(&base, "NoseCone");
     let with = |kind: &str, power: Option<f64>| {
         let mut c = base.clone();
         c.inputs["rocket"]["aerodynamic_surfaces"][nose]["kind"] = kind.into();
