@@ -172,8 +172,8 @@ components:
       properties:
         cd:
           description: |-
-            C_D at each level (rows) and Mach number (columns), on `reference_area_m2`; bilinear
-            between them, held beyond the edges.
+            C_D at each level (rows) and Mach number (columns), on `reference_area_m2`, read between
+            its points by `interpolation`.
           items:
             items:
               format: double
@@ -189,6 +189,11 @@ components:
             each level until the next sample.
           format: double
           type: number
+        interpolation:
+          $ref: '#/components/schemas/BrakeInterpolationSpec'
+          description: |-
+            How `cd` is read between its points: `bilinear` (default; held beyond the edges) or
+            `shepard` (RocketPy's default for a two-input table, to fly a RocketPy model as it does).
         levels:
           description: Deployment levels of the table's rows (0 retracted, 1 fully out), increasing.
           items:
@@ -307,6 +312,12 @@ components:
       - length_m
       - radius_m
       type: object
+    BrakeInterpolationSpec:
+      description: How a brake's drag table is read between its points (decision 0016).
+      enum:
+      - bilinear
+      - shepard
+      type: string
     BrakeModeSpec:
       description: Replace or add.
       enum:

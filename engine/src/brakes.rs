@@ -39,6 +39,19 @@ pub enum BrakeMode {
     Add,
 }
 
+/// How the drag table is read between its points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BrakeInterpolation {
+    /// Bilinear in the level × Mach grid, held constant beyond its edges: it reproduces the
+    /// table at its own points.
+    Bilinear,
+    /// Shepard's inverse-distance weighting over every point of the table, weights d⁻³ in the
+    /// (level, Mach) plane, the same weighting beyond the edges: RocketPy 1.13.0's default for a
+    /// two-input `Function` (`ShepardNDPolation`, natural extrapolation), for a table that came
+    /// from RocketPy and should fly as RocketPy flies it (decision 0016).
+    Shepard,
+}
+
 /// Most controller ticks a schedule may span (a 100 Hz controller over about three hours): a
 /// bound on the work and memory of precomputing the levels.
 pub const MAX_TICKS: usize = 1_000_000;
@@ -58,6 +71,10 @@ pub struct AirBrakes {
     pub reference_area_m2: f64,
     /// Replace or add.
     pub mode: BrakeMode,
+    /// How `cd` is read between its points.
+    pub interpolation: BrakeInterpolation,
+    /// The table's points, level by level: what Shepard's sum runs over.
+    points: Points,
     /// (time s, level) at each controller tick where the applied level changes, increasing in
     /// time; the level is 0 before the first.
     steps: Vec<(f64, f64)>,
@@ -186,7 +203,18 @@ impl AirBrakes {
                 current = level;
             }
         }
-        Ok(Self { name, levels, machs, cd, reference_area_m2, mode, steps })
+        let points = Points::new(&levels, &machs, &cd);
+        Ok(Self {
+            name,
+            levels,
+            machs,
+            cd,
+            reference_area_m2,
+            mode,
+            interpolation: BrakeInterpolation::Bilinear,
+            points,
+            steps,
+        })
     }
 
     /// The deployment level the controller applies at `t_s` (0 before its first change).
@@ -205,10 +233,24 @@ impl AirBrakes {
         self.steps.iter().map(|s| s.0)
     }
 
-    /// C_D at a deployment level and Mach number: bilinear in the table, constant beyond its
-    /// edges.
+    /// The same brake read by `interpolation`.
+    pub fn with_interpolation(mut self, interpolation: BrakeInterpolation) -> Self {
+        self.interpolation = interpolation;
+        self
+    }
+
+    /// C_D at a deployment level and Mach number, by the brake's interpolation.
     #[inline]
     pub fn cd(&self, level: f64, mach: f64) -> f64 {
+        match self.interpolation {
+            BrakeInterpolation::Bilinear => self.bilinear(level, mach),
+            BrakeInterpolation::Shepard => self.shepard(level, mach),
+        }
+    }
+
+    /// Bilinear in the table, constant beyond its edges.
+    #[inline]
+    fn bilinear(&self, level: f64, mach: f64) -> f64 {
         let n = self.machs.len();
         let (i0, i1, u) = bracket(&self.levels, level);
         let (j0, j1, v) = bracket(&self.machs, mach);
@@ -216,6 +258,111 @@ impl AirBrakes {
         let lo = at(i0, j0) + v * (at(i0, j1) - at(i0, j0));
         let hi = at(i1, j0) + v * (at(i1, j1) - at(i1, j0));
         lo + u * (hi - lo)
+    }
+
+    /// Shepard's weighting (Shepard 1968, power 3 on the distance): Σ wᵢ cᵢ / Σ wᵢ with
+    /// wᵢ = dᵢ⁻³ over every point of the table, and the point's own value where the query falls on
+    /// one (RocketPy 1.13.0 `ShepardNDPolation.evaluate`: `distances_sq ** (-1.5)`, an exact match
+    /// returning its value). Every point weighs in, so it costs the table's size per call. The
+    /// sums run in `LANES` fixed lanes without a branch, so that they vectorize; a weight that is
+    /// infinite (a query on a point, or within about 1e-103 of one) is caught after them.
+    fn shepard(&self, level: f64, mach: f64) -> f64 {
+        let p = &self.points;
+        let (num, den) = shepard_sums(level, mach, p);
+        let den_s = (den[0] + den[1]) + (den[2] + den[3]);
+        if den_s.is_finite() {
+            return ((num[0] + num[1]) + (num[2] + num[3])) / den_s;
+        }
+        // On a point, or so near one that its weight overflows: the nearest point's value.
+        let d2 = |k: usize| (level - p.levels[k]) * (level - p.levels[k]) + (mach - p.machs[k]) * (mach - p.machs[k]);
+        (0..p.cd.len()).fold((f64::INFINITY, 0.0), |best, k| if d2(k) < best.0 { (d2(k), p.cd[k]) } else { best }).1
+    }
+}
+
+/// Lanes of Shepard's sums.
+const LANES: usize = 4;
+
+/// Shepard's numerator and denominator, lane by lane: lane q sums the points q, q + 4, q + 8, …
+/// On x86-64, two lanes to an SSE2 instruction (part of the architecture's baseline): the square
+/// roots and divisions are the sum's cost, and the compiler does not pair them itself. IEEE 754
+/// rounds each lane's operations as the scalar ones, so both forms give the same bits.
+#[cfg(target_arch = "x86_64")]
+fn shepard_sums(level: f64, mach: f64, p: &Points) -> ([f64; LANES], [f64; LANES]) {
+    use core::arch::x86_64::{
+        _mm_add_pd, _mm_div_pd, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_sqrt_pd, _mm_storeu_pd, _mm_sub_pd,
+    };
+    // SAFETY: SSE2 is in every x86-64 processor (the target's baseline), so its intrinsics
+    // run anywhere this compiles; each store writes two f64 to a two-f64 slice (unaligned).
+    unsafe {
+        let (lq, mq, one) = (_mm_set1_pd(level), _mm_set1_pd(mach), _mm_set1_pd(1.0));
+        let (mut num, mut den) = ([_mm_set1_pd(0.0); 2], [_mm_set1_pd(0.0); 2]);
+        for ((l, m), c) in p.levels.chunks_exact(LANES).zip(p.machs.chunks_exact(LANES)).zip(p.cd.chunks_exact(LANES)) {
+            for h in 0..2 {
+                let (a, b) = (2 * h, 2 * h + 1);
+                let dl = _mm_sub_pd(lq, _mm_set_pd(l[b], l[a]));
+                let dm = _mm_sub_pd(mq, _mm_set_pd(m[b], m[a]));
+                let d2 = _mm_add_pd(_mm_mul_pd(dl, dl), _mm_mul_pd(dm, dm));
+                let w = _mm_div_pd(one, _mm_mul_pd(d2, _mm_sqrt_pd(d2)));
+                num[h] = _mm_add_pd(num[h], _mm_mul_pd(w, _mm_set_pd(c[b], c[a])));
+                den[h] = _mm_add_pd(den[h], w);
+            }
+        }
+        let (mut n, mut d) = ([0.0; LANES], [0.0; LANES]);
+        for h in 0..2 {
+            let (nh, dh): (&mut [f64; 2], &mut [f64; 2]) = (
+                (&mut n[2 * h..2 * h + 2]).try_into().expect("two"),
+                (&mut d[2 * h..2 * h + 2]).try_into().expect("two"),
+            );
+            _mm_storeu_pd(nh.as_mut_ptr(), num[h]);
+            _mm_storeu_pd(dh.as_mut_ptr(), den[h]);
+        }
+        (n, d)
+    }
+}
+
+/// Shepard's numerator and denominator, lane by lane, as the x86-64 form sums them.
+#[cfg(any(test, not(target_arch = "x86_64")))]
+fn shepard_sums_scalar(level: f64, mach: f64, p: &Points) -> ([f64; LANES], [f64; LANES]) {
+    let (mut num, mut den) = ([0.0; LANES], [0.0; LANES]);
+    for ((l, m), c) in p.levels.chunks_exact(LANES).zip(p.machs.chunks_exact(LANES)).zip(p.cd.chunks_exact(LANES)) {
+        for q in 0..LANES {
+            let (dl, dm) = (level - l[q], mach - m[q]);
+            let d2 = dl * dl + dm * dm;
+            let w = 1.0 / (d2 * d2.sqrt());
+            num[q] += w * c[q];
+            den[q] += w;
+        }
+    }
+    (num, den)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+use shepard_sums_scalar as shepard_sums;
+
+/// A table's points for Shepard's sum, as three columns padded to a multiple of `LANES` with
+/// points at an infinite level, whose weight is exactly 0 and which so add nothing.
+#[derive(Clone, Debug, PartialEq)]
+struct Points {
+    levels: Vec<f64>,
+    machs: Vec<f64>,
+    cd: Vec<f64>,
+}
+
+impl Points {
+    fn new(levels: &[f64], machs: &[f64], cd: &[f64]) -> Self {
+        let n = cd.len().div_ceil(LANES) * LANES;
+        let mut p = Points { levels: Vec::with_capacity(n), machs: Vec::with_capacity(n), cd: Vec::with_capacity(n) };
+        for (k, &c) in cd.iter().enumerate() {
+            p.levels.push(levels[k / machs.len()]);
+            p.machs.push(machs[k % machs.len()]);
+            p.cd.push(c);
+        }
+        while p.cd.len() < n {
+            p.levels.push(f64::INFINITY);
+            p.machs.push(0.0);
+            p.cd.push(0.0);
+        }
+        p
     }
 }
 
@@ -277,6 +424,44 @@ mod tests {
         assert_eq!(b.cd(0.0, 0.1), 0.4);
         assert_eq!(b.cd(1.0, 3.0), 1.4);
         assert_eq!(b.cd(2.0, 1.0), 1.4);
+    }
+
+    /// Shepard's weighting on the same 2 × 2 table: each corner exactly, the corners' mean at
+    /// the centre (equal distances), and off-centre the weighted mean worked by hand.
+    #[test]
+    fn analytic_shepard_weights() {
+        let b = brake(&[(0.0, 0.0)], 10.0).with_interpolation(BrakeInterpolation::Shepard);
+        assert_eq!(b.cd(0.0, 0.5), 0.4);
+        assert_eq!(b.cd(1.0, 1.0), 1.4);
+        assert!((b.cd(0.5, 0.75) - 0.85).abs() < 1e-15);
+        // At (0.25, 0.5): d = 0.25, √0.3125, 0.75, √0.8125 to the corners 0.4, 0.6, 1.0, 1.4;
+        // w = d⁻³ = 64, 5.72433, 2.37037, 1.36542; Σwc/Σw = 0.453533 (bilinear: 0.55). The
+        // tolerance is the six figures the hand sum carries.
+        assert!((b.cd(0.25, 0.5) - 0.453533).abs() < 1e-6, "{}", b.cd(0.25, 0.5));
+        // Beyond the table the same weights extrapolate: at level 2, Mach 0.5 (d = 2, √4.25, 1,
+        // √1.25 to the corners) the mean is 1.08470, drawn above the edge's 1.0 by the corner 1.4, where
+        // bilinear holds 1.0.
+        assert!((b.cd(2.0, 0.5) - 1.084701).abs() < 1e-6, "{}", b.cd(2.0, 0.5));
+        // A query a hair from a point (d⁻³ overflows) is that point's value, not NaN.
+        assert_eq!(b.cd(1e-110, 0.5), 0.4);
+    }
+
+    /// The SSE2 sums and the scalar ones give the same bits: over a 7 × 9 table (63 points, so a
+    /// padded last chunk) at 10,000 queries inside and around it.
+    #[test]
+    fn regress_shepard_vector_and_scalar_sums_agree_bit_for_bit() {
+        let levels: Vec<f64> = (0..7).map(|i| i as f64 / 6.0).collect();
+        let machs: Vec<f64> = (0..9).map(|j| 0.1 + 0.125 * j as f64).collect();
+        let cd: Vec<f64> = (0..63).map(|k| 0.5 + 0.37 * ((k * 7919) % 101) as f64 / 101.0).collect();
+        let p = Points::new(&levels, &machs, &cd);
+        assert_eq!(p.cd.len(), 64);
+        let mut x = 0.123_456_789_f64;
+        for _ in 0..10_000 {
+            // A fixed sequence covering level −0.2..1.2 and Mach 0..1.3.
+            x = (x * 997.0 + 0.412_345_67).fract();
+            let (l, m) = (-0.2 + 1.4 * x, 1.3 * (x * 7.0).fract());
+            assert_eq!(shepard_sums(l, m, &p), shepard_sums_scalar(l, m, &p), "level {l}, Mach {m}");
+        }
     }
 
     /// A ramp from 0 at 1 s to 1 at 2 s sampled at 10 Hz: the level at each tick is the ramp's,

@@ -26,10 +26,11 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use hpr_service::wire::{
-    AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeModeSpec, CdSpec, ComponentSpec, CrossSectionSpec,
-    EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec, GrainsSpec, GravitySpec, LaunchSpec,
-    MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec, ParachuteSpec, PartMassSpec,
-    PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
+    AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeInterpolationSpec, BrakeModeSpec, CdSpec,
+    ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec,
+    GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec,
+    ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec,
+    TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -1073,12 +1074,18 @@ impl Case {
                 let j = machs.partition_point(|&x| x < m);
                 grid[i][j] = c;
             }
-            // hpr's table is a grid; RocketPy interpolates scattered rows (Shepard's inverse
-            // distance by default), which a grid with holes would not reproduce.
+            // hpr's table is a grid; RocketPy weighs scattered rows, each as often as it is
+            // given, which a grid with holes or a repeated point would not reproduce.
             if grid.iter().flatten().any(|c| c.is_nan()) {
                 return Err(self.field_err(
                     &format!("{path}/literal/drag_coefficient_curve"),
                     "the rows do not fill a grid of deployment levels by Mach numbers",
+                ));
+            }
+            if triples.len() != levels.len() * machs.len() {
+                return Err(self.field_err(
+                    &format!("{path}/literal/drag_coefficient_curve"),
+                    "a (deployment level, Mach) point is given more than once",
                 ));
             }
             // hpr's air brakes follow a schedule; a controller of the flight's state (RocketPy's
@@ -1126,6 +1133,10 @@ impl Case {
                 levels,
                 mach: machs,
                 cd: grid,
+                // RocketPy builds the table as a `Function` of two inputs with no interpolation
+                // named, which is Shepard's weighting (decision 0016): the same inputs fly the
+                // same C_D.
+                interpolation: BrakeInterpolationSpec::Shepard,
                 reference_area_m2: b["reference_area_m2"].as_f64().or_else(|| lit["reference_area"].as_f64()),
                 mode: if replace { BrakeModeSpec::Replace } else { BrakeModeSpec::Add },
                 schedule,

@@ -71,9 +71,13 @@ fn val_rocketpy_real_flight_cases_fly_within_3pct() {
 
 /// The real-flights report: every case with a measured apogee has its row, on the day's weather
 /// where the case carries one, and hpr's apogee is within 1% of RocketPy's on the same inputs
-/// (the bar: the equations are the same, the gap is the integrator, the rail and the
-/// air-brake table's interpolation; measured worst +0.35%, NDRT 2020 in its day's wind, where
-/// RocketPy 1.13.0's moment point turns it further into the wind, docs/validation.md).
+/// (the bar: the equations are the same, the gap is the integrator and the rail;
+/// measured worst +0.35%, NDRT 2020 in its day's wind, where RocketPy 1.13.0's moment point turns
+/// it further into the wind, docs/validation.md). Camoes, whose air-brake table now flies with
+/// RocketPy's Shepard weights, is within 0.05% (measured +0.003%; bilinear, it was −0.18%, which
+/// this rejects). And the second bar: hpr's mean absolute error against the measured apogees is
+/// no worse than RocketPy's on the same inputs (3.166% against 3.169%, a margin of 0.003 points:
+/// a change that moves one apogee by 0.03% of its height in the wrong direction fails it).
 #[test]
 fn val_real_flights_apogees_within_1pct_of_rocketpy() {
     let dir = cases_dir();
@@ -93,7 +97,15 @@ fn val_real_flights_apogees_within_1pct_of_rocketpy() {
             r.hpr_apogee_m_agl,
             r.rocketpy_apogee_m_agl
         );
+        if r.case == "camoes" {
+            assert!(d.abs() < 0.05, "camoes: {d:+.3}% from RocketPy; its brakes' interpolation?");
+        }
     }
+    let err = |f: fn(&real::Row) -> Option<f64>| -> f64 {
+        rows.iter().map(|r| f(r).expect("an error").abs()).sum::<f64>() / rows.len() as f64
+    };
+    let (hpr, rocketpy) = (err(real::Row::hpr_err_pct), err(real::Row::rocketpy_err_pct));
+    assert!(hpr <= rocketpy, "mean absolute error against the measurements: hpr {hpr:.4}%, RocketPy {rocketpy:.4}%");
     for s in real::summaries(&rows) {
         eprintln!("{s:?}");
     }
@@ -151,7 +163,7 @@ fn val_rocketpy_defiance_table_motor_has_rocketpys_mass_properties() {
 /// Camoes's air brakes apply RocketPy's levels: at every controller tick RocketPy recorded in
 /// its a_calm flight, hpr's level is the one RocketPy applied (the same schedule sampled at the
 /// same ticks and clamped: equal to the rounding of the tick times, 1e-9), and the table's
-/// C_D at its own grid points is the literal table's, exactly.
+/// C_D at its own grid points is the literal table's, exactly, and between them RocketPy's.
 #[test]
 fn val_rocketpy_camoes_air_brakes_apply_rocketpys_levels() {
     let c = case("camoes");
@@ -171,6 +183,21 @@ fn val_rocketpy_camoes_air_brakes_apply_rocketpys_levels() {
         let (l, m, cd) = (row[0].as_f64().unwrap(), row[1].as_f64().unwrap(), row[2].as_f64().unwrap());
         assert_eq!(b.cd(l, m), cd, "level {l}, Mach {m}");
     }
+    // Between the points and beyond the table, RocketPy 1.13.0's own `Function` of this table
+    // (`Function(rows, inputs=["Deployment Level", "Mach"]).get_value_opt`, evaluated here) at
+    // full deployment, Mach 0.15, 0.35 and 0.55 (where the bilinear grid reads 1.0434, 0.9720
+    // and 0.9351), below the lowest Mach and above the highest: the same sum of 121 weights in
+    // another order, so equal to rounding, 1e-12.
+    for (l, m, theirs) in [
+        (1.0, 0.15, 1.0211399590453416),
+        (1.0, 0.35, 0.958804357254721),
+        (1.0, 0.55, 0.9252438439461137),
+        (0.37, 0.05, 0.7975127802347023),
+        (0.5, 1.3, 0.8783964722713105),
+    ] {
+        let ours = b.cd(l, m);
+        assert!((ours - theirs).abs() < 1e-12, "level {l}, Mach {m}: hpr {ours}, RocketPy {theirs}");
+    }
     // A controller of the flight's state (RocketPy's air-brakes guide example, as its Red
     // example flies it) has no schedule to fly: refused, and said why.
     let mut closed = c.clone();
@@ -184,9 +211,9 @@ fn val_rocketpy_camoes_air_brakes_apply_rocketpys_levels() {
 /// Camoes's drogue trigger, "vz < 5 m/s and z > 300 m ASL" on the way up, fires where hpr's
 /// vertical speed falls through 5 m/s, before apogee; RocketPy checks it at 400 Hz, so it sees it
 /// up to 2.5 ms later, and the two flights' vertical speeds differ by their apogee times' gap
-/// (hpr's comes 0.04 s before RocketPy's in the real weather's RocketPy run: the brakes'
-/// interpolation). 0.1 s bounds both; a trigger on the wrong condition (apogee, or the descent)
-/// is off by 0.5 s or more.
+/// (hpr's comes 3.5 ms after RocketPy's on the day's weather; 0.02 s before it with the brakes'
+/// table read bilinearly). 0.1 s bounds both; a trigger on the wrong condition (apogee, or the
+/// descent) is off by 0.5 s or more.
 #[test]
 fn val_rocketpy_camoes_trigger_on_conditions_fires_before_apogee() {
     let c = case("camoes");

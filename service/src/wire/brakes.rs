@@ -3,7 +3,7 @@
 //! of level against time sampled by a controller, checked into the engine's `AirBrakes`
 //! (`hpr_engine::brakes`, decision 0016).
 
-use hpr_engine::brakes::{AirBrakes, BrakeError, BrakeMode};
+use hpr_engine::brakes::{AirBrakes, BrakeError, BrakeInterpolation, BrakeMode};
 use serde::{Deserialize, Serialize};
 
 use super::{err, FieldError};
@@ -19,9 +19,13 @@ pub struct AirBrakesSpec {
     pub levels: Vec<f64>,
     /// Mach numbers of the table's columns, increasing.
     pub mach: Vec<f64>,
-    /// C_D at each level (rows) and Mach number (columns), on `reference_area_m2`; bilinear
-    /// between them, held beyond the edges.
+    /// C_D at each level (rows) and Mach number (columns), on `reference_area_m2`, read between
+    /// its points by `interpolation`.
     pub cd: Vec<Vec<f64>>,
+    /// How `cd` is read between its points: `bilinear` (default; held beyond the edges) or
+    /// `shepard` (RocketPy's default for a two-input table, to fly a RocketPy model as it does).
+    #[serde(default, skip_serializing_if = "is_bilinear")]
+    pub interpolation: BrakeInterpolationSpec,
     /// The area the coefficients refer to, m² (default: the rocket's reference area).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_area_m2: Option<f64>,
@@ -44,6 +48,22 @@ fn default_name() -> String {
 
 fn yes() -> bool {
     true
+}
+
+fn is_bilinear(i: &BrakeInterpolationSpec) -> bool {
+    *i == BrakeInterpolationSpec::Bilinear
+}
+
+/// How a brake's drag table is read between its points (decision 0016).
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BrakeInterpolationSpec {
+    /// Bilinear in the level × Mach grid, held constant beyond its edges.
+    #[default]
+    Bilinear,
+    /// Shepard's inverse-distance weighting (d⁻³) over every point, also beyond the edges:
+    /// RocketPy 1.13.0's default for a `Function` of two inputs.
+    Shepard,
 }
 
 /// Replace or add.
@@ -77,6 +97,12 @@ pub(super) fn build(specs: &[AirBrakesSpec], rocket_area_m2: f64) -> Result<Vec<
                 b.controller_rate_hz,
                 b.clamp,
             )
+            .map(|brake| {
+                brake.with_interpolation(match b.interpolation {
+                    BrakeInterpolationSpec::Bilinear => BrakeInterpolation::Bilinear,
+                    BrakeInterpolationSpec::Shepard => BrakeInterpolation::Shepard,
+                })
+            })
             .map_err(|e| match e {
                 BrakeError::Invalid { field, reason } => err(format!("air_brakes[{k}].{field}"), reason),
                 #[allow(unreachable_patterns)]

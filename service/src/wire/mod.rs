@@ -16,7 +16,7 @@ mod recovery;
 mod rocket;
 mod settings;
 
-pub use brakes::{AirBrakesSpec, BrakeModeSpec};
+pub use brakes::{AirBrakesSpec, BrakeInterpolationSpec, BrakeModeSpec};
 pub use environment::{from_bearing, AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
 pub use launch::LaunchSpec;
 pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, PropellantTableSpec, ThrustSpec};
