@@ -1937,6 +1937,28 @@ components:
         required:
         - ogive_series
         type: object
+    OffsetsSpec:
+      additionalProperties: false
+      description: |-
+        Where the aerodynamic force and the thrust act off the rocket's axis, as [x, y] in body axes,
+        m (ADR 0042): each adds the moment e × F. Body axes at launch: z along the rail, x horizontal
+        to the right of the rail's heading, y completing them (toward the rail's lower side); they
+        turn with the rocket. RocketPy's `add_cm_eccentricity(x, y)` is both at [−x, −y] in its body
+        axes.
+      properties:
+        aero_m:
+          description: The aerodynamic force's line (centre of pressure and drag) from the axis, m (default 0).
+          items:
+            format: double
+            type: number
+          type: array
+        thrust_m:
+          description: The thrust's line from the axis, every motor's, m (default 0).
+          items:
+            format: double
+            type: number
+          type: array
+      type: object
     ParachuteSpec:
       additionalProperties: false
       description: A parachute.
@@ -2211,6 +2233,11 @@ components:
           oneOf:
           - $ref: '#/components/schemas/MassOverrideSpec'
             description: Declared dry mass properties of everything but the motors, replacing the computed ones.
+          - type: 'null'
+        offsets:
+          oneOf:
+          - $ref: '#/components/schemas/OffsetsSpec'
+            description: 'Lines of action off the axis, for a rocket built off true (default: none).'
           - type: 'null'
         reference_diameter_m:
           description: 'Reference diameter, m (default: the largest body diameter).'

@@ -68,6 +68,7 @@ pub fn vehicle(aero: Aerodynamics, with_motor: bool) -> Vehicle {
         ],
         fins_past_aft_end_m: None,
         aft_end_station_m: 2.158,
+        offsets: Default::default(),
     }
 }
 

@@ -72,6 +72,21 @@ pub struct Vehicle {
     /// How far the furthest fin set reaches past the body's aft end, m, if it does (a design
     /// warning, `stability`).
     pub fins_past_aft_end_m: Option<f64>,
+    /// Lines of action off the axis, for a rocket built off true (none for one on its axis).
+    pub offsets: Offsets,
+}
+
+/// Where the aerodynamic force and the thrust act off the rocket's axis: each a lateral offset
+/// e = (e_x, e_y, 0) in body axes, m, from the axis the centre of mass lies on, which adds the
+/// moment e × F about any point of the axis (RocketPy 1.13.0 `Rocket.add_cp_eccentricity` and
+/// `add_thrust_eccentricity`; its `Flight.u_dot`: M₁ += e_y F_z, M₂ −= e_x F_z,
+/// M₃ += e_x F_y − e_y F_x). `None` is an offset of zero, flown without the term.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Offsets {
+    /// The aerodynamic force's line (the centres of pressure and the drag), m.
+    pub aero_m: Option<Vec3<Body>>,
+    /// The thrust's line, every motor's, m.
+    pub thrust_m: Option<Vec3<Body>>,
 }
 
 /// Mass properties of the assembly at one time.
@@ -181,6 +196,21 @@ impl Vehicle {
         }
         if let Err(e) = self.aero.validate() {
             return bad("aero".into(), &e.to_string());
+        }
+        // An offset is a build error of millimetres; one past the body is a unit or sign slip.
+        let radius = (self.aero.reference_area_m2 / core::f64::consts::PI).sqrt();
+        for (field, e) in [("offsets.aero_m", self.offsets.aero_m), ("offsets.thrust_m", self.offsets.thrust_m)] {
+            if let Some(e) = e {
+                if !(e.x().is_finite() && e.y().is_finite() && e.z() == 0.0) {
+                    return bad(field.into(), "must be finite and across the axis");
+                }
+                if e.norm() > radius {
+                    return bad(
+                        field.into(),
+                        &format!("{} m from the axis is outside the body (radius {radius} m)", e.norm()),
+                    );
+                }
+            }
         }
         Ok(())
     }

@@ -166,3 +166,32 @@ fn real_flight_features_build_and_name_their_fields() {
     let e = build_err(bad);
     assert!(e.starts_with("parachutes[0].trigger.conditions: needs"), "{e}");
 }
+
+/// Offsets of the thrust and aerodynamic lines (ADR 0042) build into the vehicle in body axes,
+/// zero is no term at all, and an offset that is not finite or lies outside the body is refused
+/// with its field.
+#[test]
+fn offsets_build_and_name_their_fields() {
+    let mut v = example();
+    v["rocket"]["offsets"] = json!({"aero_m": [0.002, -0.001], "thrust_m": [0.0, 0.003]});
+    let f: Flight = serde_json::from_value(v.clone()).expect("parses");
+    let sim = f.build().expect("builds");
+    let o = sim.vehicle.offsets;
+    assert_eq!(o.aero_m.map(|e| (e.x(), e.y(), e.z())), Some((0.002, -0.001, 0.0)));
+    assert_eq!(o.thrust_m.map(|e| (e.x(), e.y(), e.z())), Some((0.0, 0.003, 0.0)));
+
+    let mut zero = example();
+    zero["rocket"]["offsets"] = json!({"thrust_m": [0.0, 0.0]});
+    let f: Flight = serde_json::from_value(zero).expect("parses");
+    assert_eq!(f.build().expect("builds").vehicle.offsets, Default::default());
+
+    let mut bad = v.clone();
+    bad["rocket"]["offsets"]["thrust_m"] = json!([0.5, 0.0]);
+    let e = build_err(bad);
+    assert!(e.starts_with("rocket.offsets.thrust_m: 0.5 m from the axis is outside the body"), "{e}");
+
+    let mut bad = v;
+    bad["rocket"]["offsets"]["colour"] = json!(1);
+    let e = serde_json::from_value::<Flight>(bad).unwrap_err().to_string();
+    assert!(e.contains("unknown field `colour`"), "{e}");
+}

@@ -246,7 +246,15 @@ def rocket(case, variant, tmpdir):
         )
     if r.get("air_brakes"):
         air_brakes(rk, r["air_brakes"])
+    # The rocket's final eccentricities (add_cm_eccentricity sets both to minus its own).
+    ecc = r.get("eccentricity") or {}
+    if all(isinstance(ecc.get(k), (int, float)) for k in ECCENTRICITIES):
+        rk.add_cp_eccentricity(ecc["cp_eccentricity_x"], ecc["cp_eccentricity_y"])
+        rk.add_thrust_eccentricity(ecc["thrust_eccentricity_x"], ecc["thrust_eccentricity_y"])
     return rk
+
+
+ECCENTRICITIES = ("cp_eccentricity_x", "cp_eccentricity_y", "thrust_eccentricity_x", "thrust_eccentricity_y")
 
 
 # A recorded trigger function's conditions, as the converter reads them

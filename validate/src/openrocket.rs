@@ -742,6 +742,7 @@ impl Design {
             mass_override: None,
             reference_diameter_m: Some(self.num_at("/reference/ref_length_m")?),
             aerodynamics: AeroSpec { perfect_finish, ..Default::default() },
+            offsets: None,
         };
         Ok(BuiltRocket { spec, origin, mounts: walk.mounts })
     }

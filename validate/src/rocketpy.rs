@@ -29,8 +29,8 @@ use hpr_service::wire::{
     AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeInterpolationSpec, BrakeModeSpec, CdSpec,
     ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec,
     GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec,
-    ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec, ThrustSpec,
-    TransitionSpec, TriggerSpec, WindSpec,
+    OffsetsSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec,
+    ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -201,13 +201,6 @@ impl Case {
         // The flight's arguments first: one with no hpr form (a flight from another's state)
         // is the reason a case cannot fly, whatever else it lacks.
         let settings = self.flight_settings(doc)?;
-        // hpr's thrust, centre of mass and centres of pressure lie on the axis: RocketPy's
-        // eccentricities (`add_cm_eccentricity`, `add_cp_eccentricity`,
-        // `add_thrust_eccentricity`), under whatever key a record keeps them, are refused rather
-        // than flown as zero.
-        if let Some((field, v)) = nonzero_under(rocket, "/rocket", &|k| k.contains("eccentricit")) {
-            return Err(self.field_err(&field, format!("an eccentricity of {v} m has no hpr form: hpr's thrust, centre of mass and centres of pressure lie on the axis")));
-        }
         let sigma = match self.str_at(rocket, "/coordinate_system_orientation")? {
             "tail_to_nose" => 1.0,
             "nose_to_tail" => -1.0,
@@ -215,6 +208,7 @@ impl Case {
                 return Err(self.field_err("rocket.coordinate_system_orientation", format!("unknown axis {other:?}")))
             }
         };
+        let offsets = self.offsets(rocket, sigma)?;
         let surfaces = rocket["aerodynamic_surfaces"]
             .as_array()
             .ok_or_else(|| self.field_err("rocket.aerodynamic_surfaces", "missing or not a list"))?;
@@ -757,6 +751,7 @@ impl Case {
                 mass_override: Some(mass_override),
                 reference_diameter_m: Some(2.0 * radius),
                 aerodynamics,
+                offsets,
             },
             motors: vec![motor],
             parachutes,
@@ -1024,6 +1019,50 @@ impl Case {
             },
             weather,
         ))
+    }
+
+    /// RocketPy's eccentricities as hpr's offsets (ADR 0042): the rocket's final
+    /// `cp_eccentricity_x/y` and `thrust_eccentricity_x/y` (`rocket.eccentricity`; RocketPy's
+    /// `add_cm_eccentricity(x, y)` sets both to (−x, −y)), turned from RocketPy's body axes into
+    /// hpr's. RocketPy rolls its body axes at launch by the first rail buttons' angular position φ
+    /// (`Flight`'s initial spin angle: φ tail to nose, 360° − φ nose to tail), about the axis
+    /// from hpr's, whose x is the rail's right: e_hpr = R_z(φ) e. An eccentricity the record
+    /// keeps without those four final values is refused rather than flown as zero.
+    fn offsets(&self, rocket: &Value, sigma: f64) -> Result<Option<OffsetsSpec>, ValidateError> {
+        let e = &rocket["eccentricity"];
+        let finals = ["cp_eccentricity_x", "cp_eccentricity_y", "thrust_eccentricity_x", "thrust_eccentricity_y"]
+            .map(|k| e[k].as_f64());
+        let [Some(cx), Some(cy), Some(tx), Some(ty)] = finals else {
+            if let Some((field, v)) = nonzero_under(rocket, "/rocket", &|k| k.contains("eccentricit")) {
+                return Err(self.field_err(
+                    &field,
+                    format!("an eccentricity of {v} m without the rocket's final cp_eccentricity_x/y and thrust_eccentricity_x/y (rocket.eccentricity): hpr cannot tell where it acts"),
+                ));
+            }
+            return Ok(None);
+        };
+        if [cx, cy, tx, ty].iter().all(|&v| v == 0.0) {
+            return Ok(None);
+        }
+        let phi_deg = match rocket["rail_buttons"].as_array().and_then(|v| v.first()) {
+            None => 0.0,
+            Some(b) => {
+                let a = b["angular_position"].as_f64().ok_or_else(|| {
+                    self.field_err(
+                        "/rocket/rail_buttons/0/angular_position",
+                        "missing or not a number: RocketPy rolls its body axes, and so the eccentricities, by it",
+                    )
+                })?;
+                if sigma > 0.0 {
+                    a
+                } else {
+                    360.0 - a
+                }
+            }
+        };
+        let (s, c) = phi_deg.to_radians().sin_cos();
+        let turn = |x: f64, y: f64| [c * x - s * y, s * x + c * y];
+        Ok(Some(OffsetsSpec { aero_m: turn(cx, cy), thrust_m: turn(tx, ty) }))
     }
 
     /// The air brakes the rocket carries (`rocket.air_brakes`): RocketPy's `AirBrakes` with its

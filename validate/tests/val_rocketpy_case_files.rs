@@ -560,9 +560,10 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
 ///   hpr form is an error naming it;
 /// - a trigger function "descending and below a height" is RocketPy's height trigger, and a
 ///   condition hpr does not know is refused (Faraday's and Valkyrie's mains);
-/// - an inertia no rigid body has (Halcyon's) is refused naming the case's field, and so are
-///   RocketPy's eccentricities; a launch angle left out is RocketPy's default, and a parachute
-///   size the case gives is said to fly without RocketPy's added air mass.
+/// - an inertia no rigid body has (Halcyon's) is refused naming the case's field; RocketPy's
+///   eccentricities fly as hpr's offsets, turned into hpr's body axes; a launch angle left out
+///   is RocketPy's default, and a parachute size the case gives is said to fly without
+///   RocketPy's added air mass.
 #[test]
 fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     let base = case("calisto");
@@ -607,14 +608,49 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
         assert!(err.contains(&format!("/rocket/parachutes/{main}")) && err.contains(says), "{trig}: {err}");
     }
 
-    // RocketPy's eccentricities have no hpr form, under whatever key they are kept: refused,
-    // not flown as zero (they were, 5 % high on a test Calisto); zero ones change nothing.
+    // RocketPy's eccentricities fly as hpr's offsets (ADR 0042): the rocket's final cp and thrust
+    // eccentricities, turned from RocketPy's body axes (rolled by the rail buttons' 45°) into
+    // hpr's: (0.01, 0.01) is (0, 0.01·√2). One the record keeps without those final values is
+    // refused, not flown as zero (it was, 5 % high on a test Calisto); zero ones change nothing.
     let mut off_axis = base.clone();
-    off_axis.inputs["rocket"]["eccentricity"] =
+    let ecc = |cx: f64, cy: f64, tx: f64, ty: f64| serde_json::json!({"cp_eccentricity_x": cx, "cp_eccentricity_y": cy, "thrust_eccentricity_x": tx, "thrust_eccentricity_y": ty});
+    off_axis.inputs["rocket"]["eccentricity"] = ecc(0.01, 0.01, 0.01, 0.01);
+    let conv = off_axis.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    let o = conv.flight.rocket.offsets.clone().expect("offsets");
+    let r2 = 0.01 * 2f64.sqrt();
+    assert!(o.aero_m[0].abs() < 1e-17 && (o.aero_m[1] - r2).abs() < 1e-17 && o.thrust_m == o.aero_m, "{o:?}");
+    // The turn's direction: at 30°, RocketPy's x is hpr's (cos 30°, sin 30°).
+    let mut turned = off_axis.clone();
+    turned.inputs["rocket"]["rail_buttons"][0]["angular_position"] = 30.0.into();
+    turned.inputs["rocket"]["eccentricity"] = ecc(0.0, 0.0, 0.01, 0.0);
+    let o = turned.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}")).flight.rocket.offsets.unwrap();
+    assert!((o.thrust_m[0] - 0.01 * 30f64.to_radians().cos()).abs() < 1e-17 && (o.thrust_m[1] - 0.005).abs() < 1e-17);
+    assert_eq!(o.aero_m, [0.0, 0.0]);
+    // Flown: RocketPy 1.13.0 on these inputs (`add_cm_eccentricity(-0.01, -0.01)` on the
+    // Calisto `rocketpy_case.py` builds, a_calm) reaches 3126.68 m; with its two known faults
+    // corrected (freed at the last rail button, com_to_cdm's sign: docs/validation.md, "Calm
+    // drifts") 2981.42 m, its apogee 1606.45 m south and its landing 1778.31 m south. The offsets
+    // turn the rocket hard off the rail, where those faults weigh most (hpr is 4.7% under
+    // RocketPy as it is). hpr is within 0.3% of the corrected apogee and 1% of its drifts
+    // (measured −0.07%, +0.65% and +0.52%): the offsets' moments are the same, the rest is the
+    // X
+    let m = hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
+    let (apogee, apogee_north, landing_north) =
+        (m.apogee_agl_m.expect("apogee"), m.apogee_north_m.expect("apogee"), m.landing_north_m.expect("landing"));
+    assert!((apogee / 2981.42 - 1.0).abs() < 3e-3, "apogee {apogee} m");
+    assert!((apogee_north / -1606.45 - 1.0).abs() < 1e-2, "apogee {apogee_north} m north");
+    assert!((landing_north / -1778.31 - 1.0).abs() < 1e-2, "landing {landing_north} m north");
+    eprintln!("{m:?}");
+    let mut partial = base.clone();
+    partial.inputs["rocket"]["eccentricity"] =
         serde_json::json!({"cp_eccentricity_x": 0.0, "thrust_eccentricity_y": 0.01});
-    let err = off_axis.convert(DragVariant::A, "calm").unwrap_err().to_string();
-    assert!(err.contains("/rocket/eccentricity/thrust_eccentricity_y") && err.contains("no hpr form"), "{err}");
-    off_axis.inputs["rocket"]["eccentricity"]["thrust_eccentricity_y"] = 0.0.into();
+    let err = partial.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("/rocket/eccentricity/thrust_eccentricity_y") && err.contains("final"), "{err}");
+    let mut no_angle = off_axis.clone();
+    no_angle.inputs["rocket"]["rail_buttons"][0].as_object_mut().unwrap().remove("angular_position");
+    let err = no_angle.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains("/rocket/rail_buttons/0/angular_position"), "{err}");
+    off_axis.inputs["rocket"]["eccentricity"] = ecc(0.0, 0.0, 0.0, 0.0);
     assert_eq!(off_axis.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}")).flight, numeric.flight);
 
     // RocketPy's flight ended at apogee (`terminate_on_apogee`, its SEB example): hpr flies on,

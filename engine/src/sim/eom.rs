@@ -231,6 +231,9 @@ impl Ctx<'_> {
             sum_mdot_s = sum_mdot_s + self.nozzle_gyration[k] * mdot_k;
         }
         let thrust_b = Vec3::<Body>::new(0.0, 0.0, thrust);
+        if let Some(e) = veh.offsets.thrust_m {
+            m_t += e.cross(&thrust_b);
+        }
         Propulsion {
             thrust_n: thrust,
             t03: sum_mdot_nr * 2.0 - ms.r_dot * (2.0 * m),
@@ -277,7 +280,11 @@ impl Ctx<'_> {
         } else {
             aero.loads(&flow)
         };
-        Ok(Wrench { force: l.force, moment: l.moment })
+        let moment = match self.sim.vehicle.offsets.aero_m {
+            Some(e) => l.moment + e.cross(&l.force),
+            None => l.moment,
+        };
+        Ok(Wrench { force: l.force, moment })
     }
 
     /// The derivative and the sample at (t, y).
@@ -640,6 +647,38 @@ mod tests {
         assert!(((wdot - expected) / expected).abs() < 1e-6, "ω̇ {wdot:e}, classical {expected:e}");
         // The jet damps more than the falling inertia undamps: the rate decays.
         assert!(wdot < 0.0);
+    }
+
+    /// An offset line of action adds e × F to the moment and nothing else: at a burning,
+    /// tumbling, sideslipping state, the offsets change I_c ω̇ by exactly e_t × T ẑ + e_a × F_a
+    /// (T the thrust, F_a the aerodynamic force the sample reports) and leave the other rates
+    /// as they were, bit for bit. I_c is the sample's; the tolerance is the rounding of the
+    /// inverse and its product, 1e-12 of the moment.
+    #[test]
+    fn analytic_offsets_add_their_moments() {
+        let env = flat_env(9.81, uniform_air(101_325.0, 288.15), Wind::Constant(Vec3::new(4.0, -2.0, 0.0)));
+        let mut sim = Simulation::new(vehicle(fixtures::test_aero(), true), env, fixtures::rail());
+        let t = 1.3;
+        let att = Attitude::from_rail(1.3, 0.4).wxyz();
+        let y = [10.0, 20.0, 300.0, 8.0, -3.0, 120.0, att[0], att[1], att[2], att[3], 0.3, -0.2, 0.5];
+        let plain = ctx(&sim, Phase::Free, (0.5, 2.5)).eval(t, &y).unwrap();
+        let (e_t, e_a) = (Vec3::<Body>::new(0.004, -0.007, 0.0), Vec3::<Body>::new(-0.011, 0.006, 0.0));
+        sim.vehicle.offsets = crate::vehicle::Offsets { aero_m: Some(e_a), thrust_m: Some(e_t) };
+        let off = ctx(&sim, Phase::Free, (0.5, 2.5)).eval(t, &y).unwrap();
+        let bits = |dy: &[f64; N]| [0, 1, 2, 6, 7, 8, 9].map(|k| dy[k].to_bits());
+        assert_eq!(bits(&plain.dy), bits(&off.dy), "positions' and attitude's rates");
+        let p = sim.vehicle.mass_props(t, &[true]);
+        let i_c = p.i_o - Mat3::steiner(p.m_kg, &p.r);
+        let d = Vec3::<Body>::new(off.dy[10] - plain.dy[10], off.dy[11] - plain.dy[11], off.dy[12] - plain.dy[12]);
+        let got = i_c.apply(&d);
+        let thrust = Vec3::<Body>::new(0.0, 0.0, plain.s.thrust_n);
+        let expected = e_t.cross(&thrust) + e_a.cross(&plain.s.aero_force);
+        assert!(plain.s.thrust_n > 100.0 && plain.s.aero_force.norm() > 10.0, "a state with both forces");
+        assert!((got - expected).norm() < 1e-12 * expected.norm().max(1.0), "I_c Δω̇ {got:?}, e × F {expected:?}");
+        // The centre of mass's acceleration is unchanged: the nose tip's changes by −Δω̇ × r.
+        let da = Vec3::<Launch>::new(off.dy[3] - plain.dy[3], off.dy[4] - plain.dy[4], off.dy[5] - plain.dy[5]);
+        let da_expected = attitude_matrix(&y).apply(&(-d.cross(&p.r)));
+        assert!((da - da_expected).norm() < 1e-9 * da_expected.norm(), "Δa_O {da:?}, −Δω̇ × r {da_expected:?}");
     }
 
     /// The mass rate from the central differences equals the motor's −F/c to 1e-6 relative, in

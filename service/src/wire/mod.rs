@@ -25,7 +25,7 @@ pub use rocket::tag_component_schemas;
 pub use rocket::{
     AeroSpec, BodyTubeSpec, CdSpec, ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, FinSetSpec, FinishName,
     FinishSpec, FreeFormFinSetSpec, LaunchLugSpec, MassOverrideSpec, NormalForceSpec, NormalForceTableSpec,
-    NoseConeSpec, NoseShapeSpec, PartMassSpec, PointMassSpec, RailButtonSpec, RocketSpec, TransitionSpec,
+    NoseConeSpec, NoseShapeSpec, OffsetsSpec, PartMassSpec, PointMassSpec, RailButtonSpec, RocketSpec, TransitionSpec,
     TubeFinSetSpec,
 };
 pub use settings::{IntegratorSpec, SettingsSpec, FLIGHT_TOLERANCE, SWEEP_TOLERANCE};
@@ -151,8 +151,13 @@ impl Flight {
             guides,
             aft_end_station_m: airframe.aft_end_station_m(),
             fins_past_aft_end_m: airframe.fins_past_aft_end_m(),
+            offsets: self.rocket.offsets_in_body()?,
         };
         vehicle.validate().map_err(|e| match e {
+            // The offsets are the rocket's own field on the wire.
+            hpr_engine::vehicle::VehicleError::Invalid { field, reason } if field.starts_with("offsets.") => {
+                err(format!("rocket.{field}"), reason)
+            }
             hpr_engine::vehicle::VehicleError::Invalid { field, reason } => err(format!("vehicle.{field}"), reason),
             #[allow(unreachable_patterns)]
             other => err("vehicle", other.to_string()),

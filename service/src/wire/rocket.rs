@@ -31,6 +31,25 @@ pub struct RocketSpec {
     /// The aerodynamic model (default: everything computed from the components).
     #[serde(default)]
     pub aerodynamics: AeroSpec,
+    /// Lines of action off the axis, for a rocket built off true (default: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offsets: Option<OffsetsSpec>,
+}
+
+/// Where the aerodynamic force and the thrust act off the rocket's axis, as [x, y] in body axes,
+/// m (ADR 0042): each adds the moment e × F. Body axes at launch: z along the rail, x horizontal
+/// to the right of the rail's heading, y completing them (toward the rail's lower side); they
+/// turn with the rocket. RocketPy's `add_cm_eccentricity(x, y)` is both at [−x, −y] in its body
+/// axes.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OffsetsSpec {
+    /// The aerodynamic force's line (centre of pressure and drag) from the axis, m (default 0).
+    #[serde(default)]
+    pub aero_m: [f64; 2],
+    /// The thrust's line from the axis, every motor's, m (default 0).
+    #[serde(default)]
+    pub thrust_m: [f64; 2],
 }
 
 /// Declared mass properties (RocketPy's `Rocket(mass, inertia, center_of_mass_without_motor)`).
@@ -805,6 +824,19 @@ fn rocket_err(e: rocket::RocketError) -> FieldError {
 }
 
 impl RocketSpec {
+    /// The offsets in body axes, checked finite (the engine checks them against the body).
+    pub fn offsets_in_body(&self) -> Result<hpr_engine::vehicle::Offsets, FieldError> {
+        let Some(o) = &self.offsets else { return Ok(Default::default()) };
+        let one = |field: &str,
+                   [x, y]: [f64; 2]|
+         -> Result<Option<hpr_engine::frames::Vec3<hpr_engine::frames::Body>>, FieldError> {
+            finite(&format!("rocket.offsets.{field}[0]"), x)?;
+            finite(&format!("rocket.offsets.{field}[1]"), y)?;
+            Ok((x != 0.0 || y != 0.0).then(|| hpr_engine::frames::Vec3::new(x, y, 0.0)))
+        };
+        Ok(hpr_engine::vehicle::Offsets { aero_m: one("aero_m", o.aero_m)?, thrust_m: one("thrust_m", o.thrust_m)? })
+    }
+
     /// Checks the airframe and builds it with its aerodynamics (public for coefficient tables
     /// taken without a flight: `hpr-validate openrocket`).
     pub fn build(&self) -> Result<(Airframe, Aerodynamics), FieldError> {
