@@ -1963,6 +1963,14 @@ components:
       additionalProperties: false
       description: A parachute.
       properties:
+        added_air_m3:
+          description: |-
+            The air the open canopy carries along, m³ (default 0): its added mass ρ V_a slows the
+            descent's response to a change of speed, not its steady speed. For a canopy of radius R
+            and height H, RocketPy 1.13.0 takes V_a = k_a (2/3)π R² H, with
+            k_a = 1.068 (1 − 1.465 p − 0.25975 p² + 1.2626 p³) for porosity p (ADR 0010 amendment).
+          format: double
+          type: number
         cd_s_m2:
           description: C_D·S, m².
           format: double

@@ -122,6 +122,7 @@ pub fn valetudo_class_flight(wind: Wind) -> Simulation {
         cd_s_m2: 0.4537,
         trigger: crate::sim::Trigger::Apogee,
         lag_s: 1.0,
+        added_air_m3: 0.0,
     });
     sim
 }

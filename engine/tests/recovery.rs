@@ -9,41 +9,52 @@ use hpr_engine::sim::{FreeStart, Parachute, Simulation, Trigger};
 
 const G: f64 = 9.81;
 
+/// A parachute without added air.
+fn chute(name: &str, cd_s_m2: f64, trigger: Trigger, lag_s: f64) -> Parachute {
+    Parachute { name: name.into(), cd_s_m2, trigger, lag_s, added_air_m3: 0.0 }
+}
+
 /// Dropped from rest in a vacuum-like body (no body drag), the rocket falls freely until its
 /// canopy opens at t = 1 s (a time trigger at 0.5 s with a 0.5 s lag), at v = g·1 s; then the
-/// point mass under C_D S follows v(t) = v_t tanh(g (t − 1)/v_t + artanh(v₁/v_t)),
-/// v_t = √(2 m g/(ρ C_D S)) (quadratic drag, as in the terminal-velocity test). The
-/// integrator's tolerance bounds the error to ~1e-8 of v_t; 1e-7 leaves room for the restart.
+/// point mass under C_D S follows v(t) = v_t tanh(g′ (t − 1)/v_t + artanh(v₁/v_t)),
+/// v_t = √(2 m g/(ρ C_D S)) (quadratic drag, as in the terminal-velocity test), with
+/// g′ = g m/(m + ρ V_a) for a canopy carrying an added air volume V_a: the added mass is in the
+/// inertia, not the weight, so the terminal speed is the same and the approach to it slower
+/// (m + m_a) ds/dt = m g − ½ρ C_D S s². The integrator's tolerance bounds the error to ~1e-8 of
+/// v_t; 1e-7 leaves room for the restart.
 #[test]
 fn analytic_descent_under_canopy_follows_tanh() {
-    let env = flat_env(G, uniform_air(101_325.0, 288.15), Wind::CALM);
-    let mut sim = Simulation::new(vehicle(no_aero(), false), env, fixtures::rail());
-    sim.free_start = Some(FreeStart {
-        t_s: 0.0,
-        r_o: Vec3::new(0.0, 0.0, 5000.0),
-        v_o: Vec3::zeros(),
-        attitude: Attitude::from_rail(core::f64::consts::FRAC_PI_2, 0.0),
-        omega: Vec3::zeros(),
-    });
-    sim.parachutes.push(Parachute { name: "main".into(), cd_s_m2: 1.0, trigger: Trigger::Time(0.5), lag_s: 0.5 });
-    sim.settings.time_cap_s = 60.0;
-    let mut rec = Memory::default();
-    let out = sim.run(&mut rec).unwrap();
-    assert_eq!(out.termination, Termination::TimeCap);
-    let open = rec.events.iter().find(|e| matches!(e.kind, EventKind::ParachuteOpen { index: 0 })).unwrap();
-    assert_eq!(open.sample.t_s, 1.0);
-    let m = sim.vehicle.dry().mass_kg;
-    let rho = sim.env.atmosphere.air(0.0).unwrap().density_kg_m3;
-    let vt = (2.0 * m * G / (rho * 1.0)).sqrt();
-    let v1 = G * 1.0;
-    let mut worst: f64 = 0.0;
-    for s in rec.steps.iter().filter(|s| s.phase == Phase::Descent) {
-        let exact = vt * (G * (s.t_s - 1.0) / vt + (v1 / vt).atanh()).tanh();
-        worst = worst.max((-s.v_cm.z() - exact).abs() / vt);
+    for added_air_m3 in [0.0, 2.0] {
+        let env = flat_env(G, uniform_air(101_325.0, 288.15), Wind::CALM);
+        let mut sim = Simulation::new(vehicle(no_aero(), false), env, fixtures::rail());
+        sim.free_start = Some(FreeStart {
+            t_s: 0.0,
+            r_o: Vec3::new(0.0, 0.0, 5000.0),
+            v_o: Vec3::zeros(),
+            attitude: Attitude::from_rail(core::f64::consts::FRAC_PI_2, 0.0),
+            omega: Vec3::zeros(),
+        });
+        sim.parachutes.push(Parachute { added_air_m3, ..chute("main", 1.0, Trigger::Time(0.5), 0.5) });
+        sim.settings.time_cap_s = 60.0;
+        let mut rec = Memory::default();
+        let out = sim.run(&mut rec).unwrap();
+        assert_eq!(out.termination, Termination::TimeCap);
+        let open = rec.events.iter().find(|e| matches!(e.kind, EventKind::ParachuteOpen { index: 0 })).unwrap();
+        assert_eq!(open.sample.t_s, 1.0);
+        let m = sim.vehicle.dry().mass_kg;
+        let rho = sim.env.atmosphere.air(0.0).unwrap().density_kg_m3;
+        let vt = (2.0 * m * G / (rho * 1.0)).sqrt();
+        let g_eff = G * m / (m + rho * added_air_m3);
+        let v1 = G * 1.0;
+        let mut worst: f64 = 0.0;
+        for s in rec.steps.iter().filter(|s| s.phase == Phase::Descent) {
+            let exact = vt * (g_eff * (s.t_s - 1.0) / vt + (v1 / vt).atanh()).tanh();
+            worst = worst.max((-s.v_cm.z() - exact).abs() / vt);
+        }
+        assert!(worst < 1e-7, "V_a = {added_air_m3}: descent speed left the closed form by {worst:e} v_t");
+        // Before the opening it fell freely.
+        assert!((open.sample.v_cm.z() + v1).abs() < 1e-9, "speed at opening {}", open.sample.v_cm.z());
     }
-    assert!(worst < 1e-7, "descent speed left the closed form by {worst:e} v_t");
-    // Before the opening it fell freely.
-    assert!((open.sample.v_cm.z() + v1).abs() < 1e-9, "speed at opening {}", open.sample.v_cm.z());
 }
 
 /// A drogue at apogee and a main at 300 m: the triggers come at apogee and exactly at 300 m on
@@ -52,13 +63,8 @@ fn analytic_descent_under_canopy_follows_tanh() {
 #[test]
 fn dual_deployment_triggers_on_their_roots() {
     let mut sim = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
-    sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 1.0 });
-    sim.parachutes.push(Parachute {
-        name: "main".into(),
-        cd_s_m2: 4.0,
-        trigger: Trigger::HeightOnDescent(300.0),
-        lag_s: 1.5,
-    });
+    sim.parachutes.push(chute("drogue", 0.3, Trigger::Apogee, 1.0));
+    sim.parachutes.push(chute("main", 4.0, Trigger::HeightOnDescent(300.0), 1.5));
     let mut rec = Memory::default();
     let out = sim.run(&mut rec).unwrap();
     assert_eq!(out.termination, Termination::GroundHit);
@@ -105,12 +111,7 @@ fn dual_deployment_triggers_on_their_roots() {
 #[test]
 fn a_timer_after_burnout_opens_the_canopy() {
     let mut sim = test_flight(Wind::CALM);
-    sim.parachutes.push(Parachute {
-        name: "timer".into(),
-        cd_s_m2: 0.5,
-        trigger: Trigger::AfterEvent { event: "burnout".into(), delay_s: 6.0 },
-        lag_s: 0.5,
-    });
+    sim.parachutes.push(chute("timer", 0.5, Trigger::AfterEvent { event: "burnout".into(), delay_s: 6.0 }, 0.5));
     let mut rec = Memory::default();
     let out = sim.run(&mut rec).unwrap();
     assert_eq!(out.termination, Termination::GroundHit);
@@ -121,12 +122,7 @@ fn a_timer_after_burnout_opens_the_canopy() {
     assert_eq!(apogee.sample.phase, Phase::Descent);
 
     let mut bad = test_flight(Wind::CALM);
-    bad.parachutes.push(Parachute {
-        name: "x".into(),
-        cd_s_m2: 0.5,
-        trigger: Trigger::AfterEvent { event: "lunch".into(), delay_s: 1.0 },
-        lag_s: 0.0,
-    });
+    bad.parachutes.push(chute("x", 0.5, Trigger::AfterEvent { event: "lunch".into(), delay_s: 1.0 }, 0.0));
     assert!(
         matches!(bad.run(&mut Memory::default()), Err(hpr_engine::sim::SimError::Input { field, .. }) if field == "parachutes[0].trigger.event")
     );
@@ -167,13 +163,8 @@ fn a_zero_lag_canopy_opens_at_its_trigger_and_reports_stay_in_order() {
     }
     let mut sim = test_flight(Wind::CALM);
     sim.settings.rows_every_s = Some(0.05);
-    sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 0.0 });
-    sim.parachutes.push(Parachute {
-        name: "main".into(),
-        cd_s_m2: 3.0,
-        trigger: Trigger::HeightOnDescent(400.0),
-        lag_s: 0.0,
-    });
+    sim.parachutes.push(chute("drogue", 0.3, Trigger::Apogee, 0.0));
+    sim.parachutes.push(chute("main", 3.0, Trigger::HeightOnDescent(400.0), 0.0));
     let mut rec = Order::default();
     sim.run(&mut rec).unwrap();
     assert!(rec.bad.is_empty(), "out of order: {:?}", &rec.bad[..rec.bad.len().min(5)]);
@@ -198,13 +189,8 @@ fn a_zero_lag_canopy_opens_at_its_trigger_and_reports_stay_in_order() {
 fn regress_an_opening_sample_carries_the_canopy() {
     let fly = |tol: f64| {
         let mut sim = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
-        sim.parachutes.push(Parachute { name: "drogue".into(), cd_s_m2: 0.3, trigger: Trigger::Apogee, lag_s: 1.0 });
-        sim.parachutes.push(Parachute {
-            name: "main".into(),
-            cd_s_m2: 4.0,
-            trigger: Trigger::HeightOnDescent(300.0),
-            lag_s: 1.5,
-        });
+        sim.parachutes.push(chute("drogue", 0.3, Trigger::Apogee, 1.0));
+        sim.parachutes.push(chute("main", 4.0, Trigger::HeightOnDescent(300.0), 1.5));
         sim.settings.method = hpr_engine::ode::Method::DormandPrince54 { rtol: tol, atol: tol };
         let mut rec = Memory::default();
         sim.run(&mut rec).unwrap();

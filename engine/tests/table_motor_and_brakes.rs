@@ -235,12 +235,14 @@ fn analytic_condition_triggers_fire_where_their_last_condition_comes_to_hold() {
         cd_s_m2: 0.3,
         trigger: Trigger::Conditions { vertical_speed_below_m_s: Some(10.0), height_above_m: Some(50.0) },
         lag_s: 1.5,
+        added_air_m3: 0.0,
     });
     sim.parachutes.push(Parachute {
         name: "high".into(),
         cd_s_m2: 0.2,
         trigger: Trigger::Conditions { vertical_speed_below_m_s: None, height_above_m: Some(100.0) },
         lag_s: 100.0,
+        added_air_m3: 0.0,
     });
     let mut rec = Memory::default();
     sim.run(&mut rec).expect("flies");

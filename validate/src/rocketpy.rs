@@ -554,6 +554,7 @@ impl Case {
         // conditions' keys `TRIGGER_CONDITIONS`).
         let elevation = self.num_at(env, "/elevation_m")?;
         let mut parachutes = Vec::new();
+        let mut added_air: Vec<f64> = Vec::new();
         let mut trigger_heights_m = Vec::new();
         // Each parachute's place in the order they open: apogee and condition triggers (which
         // fire about apogee) first, then height triggers from the highest down.
@@ -647,34 +648,23 @@ impl Case {
                     check: None,
                 });
             }
-            // RocketPy adds an air mass k_a ρ (2/3)π R² H to the descent (`Parachute`, its
-            // `radius` by default √(C_D·S/(1.4π)) and `height` the radius); hpr flies none
-            // (ADR 0010), which its comparison tolerates at the default size. A size the case
-            // gives is said to be left out.
+            // RocketPy adds an air mass k_a ρ (2/3)π R² H to the descent (`Parachute`: its
+            // `radius` by default √(C_D·S/(1.4π)), its `height` the radius, k_a from the
+            // porosity, 0.0432 by default); hpr flies it as the canopy's added air volume.
             let cd_r = p["drag_coefficient_for_radius"].as_f64().unwrap_or(1.4);
-            let r0 = (cd_s / (cd_r * std::f64::consts::PI)).sqrt();
-            if let (Some(r), h) = (p["radius_m"].as_f64(), p["height_m"].as_f64()) {
-                let h = h.unwrap_or(r);
-                if (r / r0 - 1.0).abs() > 1e-6 || (h / r - 1.0).abs() > 1e-6 {
-                    let k_a = p["added_mass_coefficient"].as_f64().unwrap_or(1.0);
-                    let air_mass = |r: f64, h: f64| k_a * 1.225 * (2.0 / 3.0) * std::f64::consts::PI * r * r * h;
-                    inputs.push(InputSource {
-                        input: "parachutes",
-                        file: None,
-                        note: format!(
-                            "parachutes[{k}] is {r} m by {h} m (RocketPy's default for its C_D·S: {r0:.4} m): RocketPy's added air mass, {:.3} kg at sea level against the default's {:.3} kg, is not flown (ADR 0010)",
-                            air_mass(r, h),
-                            air_mass(r0, r0)
-                        ),
-                        check: None,
-                    });
-                }
-            }
+            let r = p["radius_m"].as_f64().unwrap_or_else(|| (cd_s / (cd_r * std::f64::consts::PI)).sqrt());
+            let h = p["height_m"].as_f64().unwrap_or(r);
+            let k_a = p["added_mass_coefficient"].as_f64().unwrap_or_else(|| {
+                let q = p["porosity"].as_f64().unwrap_or(0.0432);
+                1.068 * (1.0 - 1.465 * q - 0.25975 * q * q + 1.2626 * q * q * q)
+            });
+            added_air.push(k_a * (2.0 / 3.0) * std::f64::consts::PI * r * r * h);
             parachutes.push(ParachuteSpec {
                 name: self.str_at(p, "/name")?.to_string(),
                 cd_s_m2: cd_s,
                 trigger,
                 lag_s: self.num_at(p, "/lag_s")?,
+                added_air_m3: 0.0,
             });
         }
 
@@ -689,13 +679,13 @@ impl Case {
         // so. A later parachute smaller than an earlier one has no such form and is refused.
         let mut order: Vec<usize> = (0..parachutes.len()).collect();
         order.sort_by(|&i, &j| rank[j].total_cmp(&rank[i]));
-        let mut open_before = 0.0;
+        let (mut open_before, mut air_before) = (0.0, 0.0);
         let mut unchanged = Vec::new();
         for &k in &order {
             let own = parachutes[k].cd_s_m2;
             let added = own - open_before;
             if added == 0.0 && own > 0.0 {
-                unchanged.push(k);
+                unchanged.push((k, added_air[k] - air_before));
                 continue;
             }
             if added.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
@@ -706,16 +696,31 @@ impl Case {
             }
             parachutes[k].cd_s_m2 = added;
             open_before = own;
+            // The added mass is RocketPy's of the parachute open alone, in the same way.
+            let air = added_air[k] - air_before;
+            if air < 0.0 {
+                return Err(self.field_err(
+                    &format!("/rocket/parachutes/{k}/radius_m"),
+                    format!("its added air, {:.4} m³, is less than the {air_before:.4} m³ of the parachute it replaces: RocketPy's replacement has no hpr form", added_air[k]),
+                ));
+            }
+            parachutes[k].added_air_m3 = air;
+            air_before = added_air[k];
         }
-        unchanged.sort_unstable();
-        for &k in unchanged.iter().rev() {
+        unchanged.sort_unstable_by_key(|u| u.0);
+        for &(k, air) in unchanged.iter().rev() {
             let p = parachutes.remove(k);
             trigger_heights_m.remove(k);
+            let air_note = if air.abs() > 1e-9 {
+                format!(" (its added air differs by {air:+.4} m³, which is not flown)")
+            } else {
+                String::new()
+            };
             inputs.push(InputSource {
                 input: "parachutes",
                 file: None,
                 note: format!(
-                    "parachutes[{k}] ({}) has the C_D·S of the parachute it replaces ({} m²): nothing changes when it opens, so it is not flown",
+                    "parachutes[{k}] ({}) has the C_D·S of the parachute it replaces ({} m²): nothing changes when it opens, so it is not flown{air_note}",
                     p.name, p.cd_s_m2
                 ),
                 check: None,

@@ -673,20 +673,33 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     assert_eq!((conv.flight.launch.inclination_deg, conv.flight.launch.heading_deg), (80.0, 90.0));
     assert_eq!(conv.inputs.iter().filter(|i| i.input == "launch" && i.note.contains("RocketPy's default")).count(), 2);
 
-    // A parachute of a size the case gives is flown without RocketPy's added air mass, said so;
-    // at RocketPy's default size nothing is said.
-    assert!(!numeric.inputs.iter().any(|i| i.note.contains("added air mass")));
+    // Every parachute flies RocketPy's added air, k_a (2/3)π R² H (ADR 0010 amendment), less
+    // that of the parachute it replaces, as its C_D·S: at the default size (R = H =
+    // √(C_D·S/(1.4π))) and at a size the case gives. One that carries less air than the one it
+    // replaces is refused. 1e-12 is the rounding of the volumes.
+    let volume = |p: &serde_json::Value, r: f64, h: f64| {
+        p["added_mass_coefficient"].as_f64().unwrap() * (2.0 / 3.0) * std::f64::consts::PI * r * r * h
+    };
+    let chutes = &base.inputs["rocket"]["parachutes"];
+    let r_of = |k: usize| (chutes[k]["cd_s_m2"].as_f64().unwrap() / (1.4 * std::f64::consts::PI)).sqrt();
+    let (v_main, v_drogue) =
+        (volume(&chutes[main], r_of(main), r_of(main)), volume(&chutes[drogue], r_of(drogue), r_of(drogue)));
+    let flown = |c: &hpr_validate::rocketpy::Converted, name: &str| {
+        c.flight.parachutes.iter().find(|p| p.name == name).expect("flown").added_air_m3
+    };
+    assert!((flown(&numeric, "Drogue") - v_drogue).abs() < 1e-12);
+    assert!((flown(&numeric, "Main") - (v_main - v_drogue)).abs() < 1e-12);
     let mut sized = base.clone();
     sized.inputs["rocket"]["parachutes"][drogue]["radius_m"] = 1.5.into();
     sized.inputs["rocket"]["parachutes"][drogue]["height_m"] = 1.5.into();
     let conv = sized.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    let v_sized = volume(&chutes[drogue], 1.5, 1.5);
     assert!(
-        conv.inputs.iter().any(|i| i.input == "parachutes"
-            && i.note.contains(&format!("parachutes[{drogue}]"))
-            && i.note.contains("added air mass")),
-        "{:?}",
-        conv.inputs
+        (flown(&conv, "Drogue") - v_sized).abs() < 1e-12 && (flown(&conv, "Main") - (v_main - v_sized)).abs() < 1e-12
     );
+    sized.inputs["rocket"]["parachutes"][drogue]["radius_m"] = 1.6.into();
+    let err = sized.convert(DragVariant::A, "calm").unwrap_err().to_string();
+    assert!(err.contains(&format!("/rocket/parachutes/{main}")) && err.contains("added air"), "{err}");
 
     // What the audit of the fields the converter did not read found to be dropped silently where
     // a case gives it: a pressure reference for the thrust is flown (hpr has RocketPy's term);

@@ -136,7 +136,8 @@ impl rodas::PointMass<N> for Ctx<'_> {
     }
 
     /// The Jacobian of the descent's a = g(p) − 2Ω × v − (½ρ(h) C_D S/m) |u| u, u = v − w(h)
-    /// (ADR 0010), at the centre of mass p = r_O + offset and its height h above sea level:
+    /// (ADR 0010), at the centre of mass p = r_O + offset and its height h above sea level; with
+    /// the canopies' added mass m_a = ρ(h) V_a, m becomes m + m_a and g(p) m g(p)/(m + m_a):
     ///
     /// - ∂a/∂v = −2[Ω]× − (½ρ C_D S/m)(|u| I + u uᵀ/|u|), in closed form;
     /// - ∂a/∂r = ∂g/∂p + (∂a/∂h) n̂ᵀ, the gradient of the ellipsoidal height being the ellipsoid
@@ -157,8 +158,10 @@ impl rodas::PointMass<N> for Ctx<'_> {
         let local = earth.local(&p_cm);
         let h_asl = local.h_m - earth.geoid_undulation_m();
         let cds = self.chutes.cd_s_m2;
+        let added = self.chutes.added_air_m3;
         // The drag acceleration at height h (the same arithmetic as the derivative's), and the
-        // air's density there.
+        // air's density there. With added mass, the whole (m g + D)/(m + ρ V_a) at h, gravity
+        // held at p's: the air's density changes both the drag and the inertia.
         let drag = |h: f64| -> Result<(Vec3<Launch>, f64), SimError> {
             let (air, _) = sim
                 .env
@@ -166,10 +169,18 @@ impl rodas::PointMass<N> for Ctx<'_> {
                 .air_for_flight::<false>(h, &self.cursors.air)
                 .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
             let u = v - sim.env.wind.at_from(h, &self.cursors.wind);
-            Ok((u * (-0.5 * air.density_kg_m3 * cds * u.norm() / m), air.density_kg_m3))
+            let rho = air.density_kg_m3;
+            if added > 0.0 {
+                let d = u * (-0.5 * rho * cds * u.norm());
+                Ok(((local.gravity * m + d) * (1.0 / (m + rho * added)), rho))
+            } else {
+                Ok((u * (-0.5 * rho * cds * u.norm() / m), rho))
+            }
         };
         let (_, rho) = drag(h_asl)?;
         let a_h = (drag(h_asl + DH_M)?.0 - drag(h_asl - DH_M)?.0) * (0.5 / DH_M);
+        // The share of the weight in the acceleration: 1 without added mass.
+        let weight_share = if added > 0.0 { m / (m + rho * added) } else { 1.0 };
         let up = local.up;
         let mut a_r = [[0.0; 3]; 3];
         for j in 0..3 {
@@ -177,6 +188,7 @@ impl rodas::PointMass<N> for Ctx<'_> {
             e[j] = DG_M;
             let g1 = earth.local(&(p_cm + Vec3::new(e[0], e[1], e[2]))).gravity;
             let dg = (g1 - local.gravity) * (1.0 / DG_M);
+            let dg = if added > 0.0 { dg * weight_share } else { dg };
             let (dg, a_h, up) = ([dg.x(), dg.y(), dg.z()], [a_h.x(), a_h.y(), a_h.z()], [up.x(), up.y(), up.z()]);
             for i in 0..3 {
                 a_r[i][j] = dg[i] + a_h[i] * up[j];
@@ -184,7 +196,7 @@ impl rodas::PointMass<N> for Ctx<'_> {
         }
         let u = v - sim.env.wind.at_from(h_asl, &self.cursors.wind);
         let s = u.norm();
-        let k = 0.5 * rho * cds / m;
+        let k = if added > 0.0 { 0.5 * rho * cds / (m + rho * added) } else { 0.5 * rho * cds / m };
         let w = earth.rotation();
         let (u, w) = ([u.x(), u.y(), u.z()], [w.x(), w.y(), w.z()]);
         // [Ω]× v = Ω × v.

@@ -14,6 +14,8 @@ use super::{SimError, Simulation, State, N};
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Chutes {
     pub(super) cd_s_m2: f64,
+    /// Σ V_a of the open canopies, m³: their added mass is ρ Σ V_a.
+    pub(super) added_air_m3: f64,
 }
 
 /// What the derivative depends on besides (t, y): the phase and the current interval.
@@ -179,6 +181,27 @@ fn weight(g: Vec3<Launch>, omega_e: Vec3<Launch>, m: f64, v_cm: Vec3<Launch>) ->
     g * m - omega_e.cross(&v_cm) * (2.0 * m)
 }
 
+/// The point mass's acceleration under the open canopies: (W + D)/m, or with their added mass
+/// m_a = ρ V_a in the inertia alone, (m g + D)/(m + m_a) − 2 Ω × v (RocketPy 1.13.0
+/// `Flight.u_dot_parachute`; ADR 0010 amendment). Without added mass the arithmetic is the one
+/// before it existed, bit for bit.
+#[inline]
+fn descent_accel(
+    g: Vec3<Launch>,
+    omega_e: Vec3<Launch>,
+    m: f64,
+    v_cm: Vec3<Launch>,
+    drag: Vec3<Launch>,
+    rho: f64,
+    added_air_m3: f64,
+) -> Vec3<Launch> {
+    if added_air_m3 > 0.0 {
+        (g * m + drag) * (1.0 / (m + rho * added_air_m3)) - omega_e.cross(&v_cm) * 2.0
+    } else {
+        (weight(g, omega_e, m, v_cm) + drag) * (1.0 / m)
+    }
+}
+
 /// The motors' terms of the equations (spec: T03, T04, the thrust moment M_T and the jet's
 /// Σ ṁ_k S_k), summed over the burning motors.
 struct Propulsion {
@@ -330,10 +353,17 @@ impl Ctx<'_> {
                 .air_for_flight::<false>(h_asl, &self.cursors.air)
                 .map_err(|source| SimError::Atmosphere { t_s: t, source })?;
             let wind = sim.env.wind.at_from(h_asl, &self.cursors.wind);
-            let w_l = weight(local.gravity, earth.rotation(), m, v_o);
             let v_rel = v_o - wind;
             let drag = v_rel * (-0.5 * air.density_kg_m3 * self.chutes.cd_s_m2 * v_rel.norm());
-            let a = (w_l + drag) * (1.0 / m);
+            let a = descent_accel(
+                local.gravity,
+                earth.rotation(),
+                m,
+                v_o,
+                drag,
+                air.density_kg_m3,
+                self.chutes.added_air_m3,
+            );
             *dy_out = [y[3], y[4], y[5], a.x(), a.y(), a.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
             if !all_finite(dy_out) {
                 return Err(SimError::NonFinite { t_s: t, stage: "derivative" });
@@ -410,7 +440,7 @@ impl Ctx<'_> {
             // (RocketPy 1.13.0, Flight.u_dot_parachute, without its added mass; ADR 0010).
             let v_rel = v_cm - wind;
             let drag = v_rel * (-0.5 * rho * self.chutes.cd_s_m2 * v_rel.norm());
-            let a = (w_l + drag) * (1.0 / m);
+            let a = descent_accel(local.gravity, earth.rotation(), m, v_cm, drag, rho, self.chutes.added_air_m3);
             aero_b = rm.apply_inverse(&drag);
             a_o_l = a;
             dy[0] = y[3];
@@ -715,17 +745,63 @@ mod tests {
         c.chutes.cd_s_m2 = 1.3;
         c.fixed_mass = Some(sim.vehicle.mass_props(15.0, &[false]));
         let q = Attitude::from_rail(1.2, 0.4).wxyz();
-        for (i, (pos, vel)) in [([10.0, -20.0, 800.0], [3.0, 1.0, -12.0]), ([-400.0, 900.0, 50.0], [0.5, -2.0, -5.5])]
-            .into_iter()
-            .enumerate()
-        {
-            let y = [pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], q[0], q[1], q[2], q[3], 0.0, 0.0, 0.0];
-            let (mut general, mut short) = ([0.0; N], [0.0; N]);
-            c.descent_offset = None;
-            c.deriv(15.0, &y, &mut general).unwrap();
-            c.descent_offset = Some(attitude_matrix(&y).apply(&c.fixed_mass.unwrap().r));
-            c.deriv(15.0, &y, &mut short).unwrap();
-            assert_eq!(general.map(f64::to_bits), short.map(f64::to_bits), "state {i}");
+        for added in [0.0, 0.8] {
+            c.chutes.added_air_m3 = added;
+            for (i, (pos, vel)) in
+                [([10.0, -20.0, 800.0], [3.0, 1.0, -12.0]), ([-400.0, 900.0, 50.0], [0.5, -2.0, -5.5])]
+                    .into_iter()
+                    .enumerate()
+            {
+                let y = [pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], q[0], q[1], q[2], q[3], 0.0, 0.0, 0.0];
+                let (mut general, mut short) = ([0.0; N], [0.0; N]);
+                c.descent_offset = None;
+                c.deriv(15.0, &y, &mut general).unwrap();
+                c.descent_offset = Some(attitude_matrix(&y).apply(&c.fixed_mass.unwrap().r));
+                c.deriv(15.0, &y, &mut short).unwrap();
+                assert_eq!(general.map(f64::to_bits), short.map(f64::to_bits), "V_a {added}, state {i}");
+            }
+        }
+    }
+
+    /// The descent's Jacobian, with the canopies' added mass, is the derivative's own: each
+    /// column of ∂a/∂v and ∂a/∂r against central differences of the acceleration (δ = 1e-3 m/s
+    /// and 1 m; their truncation, δ² |a‴|/6, is below 1e-9 of the entries), on a WGS84 Earth in
+    /// a wind that changes with height, to 1e-6 of the largest entry.
+    #[test]
+    fn regress_descent_jacobian_with_added_mass_is_the_derivatives() {
+        use crate::rodas::PointMass;
+        let site = crate::earth::Geodetic { lat_rad: 0.57, lon_rad: -1.86, h_m: 1400.0 };
+        let earth = Earth::new(site, 0.0, crate::earth::EarthModel::Wgs84 { rotating: true }).unwrap();
+        let wind = Wind::Table(
+            crate::atmosphere::WindTable::new(vec![0.0, 5000.0], vec![1.0, 12.0], vec![0.0, -4.0]).unwrap(),
+        );
+        let env = Environment { earth, atmosphere: Atmosphere::Isa1976, wind };
+        let sim = Simulation::new(vehicle(no_aero(), true), env, fixtures::rail());
+        let mut c = ctx(&sim, Phase::Descent, (10.0, 20.0));
+        c.chutes.cd_s_m2 = 1.3;
+        c.chutes.added_air_m3 = 0.8;
+        c.fixed_mass = Some(sim.vehicle.mass_props(15.0, &[false]));
+        let q = Attitude::from_rail(1.2, 0.4).wxyz();
+        let y = [10.0, -20.0, 800.0, 3.0, 1.0, -12.0, q[0], q[1], q[2], q[3], 0.0, 0.0, 0.0];
+        c.descent_offset = Some(attitude_matrix(&y).apply(&c.fixed_mass.unwrap().r));
+        let (a_r, a_v) = c.accel_jacobian(15.0, &y).unwrap();
+        let accel = |c: &mut Ctx<'_>, y: &State| {
+            let mut dy = [0.0; N];
+            System::deriv(c, 15.0, y, &mut dy).unwrap();
+            [dy[3], dy[4], dy[5]]
+        };
+        let scale = a_r.iter().chain(a_v.iter()).flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (jac, base, delta) in [(&a_r, 0, 1.0), (&a_v, 3, 1e-3)] {
+            for j in 0..3 {
+                let (mut up, mut down) = (y, y);
+                up[base + j] += delta;
+                down[base + j] -= delta;
+                let (au, ad) = (accel(&mut c, &up), accel(&mut c, &down));
+                for i in 0..3 {
+                    let fd = (au[i] - ad[i]) / (2.0 * delta);
+                    assert!((jac[i][j] - fd).abs() < 1e-6 * scale, "∂a{i}/∂y{}: {} vs {fd}", base + j, jac[i][j]);
+                }
+            }
         }
     }
 

@@ -98,6 +98,9 @@ pub struct Parachute {
     pub trigger: Trigger,
     /// Time from trigger to open, s.
     pub lag_s: f64,
+    /// The air the open canopy carries along, as a volume V_a: its added mass is ρ V_a, in the
+    /// descent's inertia but not its weight (ADR 0010, 2026-12-22 amendment). 0 for none.
+    pub added_air_m3: f64,
 }
 
 /// A user event: fires each time `f` of the sample rises through zero, on the rail, in free
@@ -330,6 +333,9 @@ impl Simulation {
         for (i, p) in self.parachutes.iter().enumerate() {
             if !(p.cd_s_m2 > 0.0 && p.cd_s_m2.is_finite()) {
                 return bad(&format!("parachutes[{i}].cd_s_m2"), "must be positive and finite");
+            }
+            if !(p.added_air_m3 >= 0.0 && p.added_air_m3.is_finite()) {
+                return bad(&format!("parachutes[{i}].added_air_m3"), "must be finite and not negative");
             }
             if !(p.lag_s >= 0.0 && p.lag_s.is_finite()) {
                 return bad(&format!("parachutes[{i}].lag_s"), "must be finite and not negative");

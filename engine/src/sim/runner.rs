@@ -427,6 +427,7 @@ impl<'a> Runner<'a> {
                 }
                 self.chutes[i] = ChuteState::Open;
                 self.ctx.chutes.cd_s_m2 += sim.parachutes[i].cd_s_m2;
+                self.ctx.chutes.added_air_m3 += sim.parachutes[i].added_air_m3;
                 if self.ctx.phase == Phase::Free {
                     // The centre of mass carries on as a point mass; the body stops turning and
                     // moves rigidly with it. Done before the event, so that the opening's sample

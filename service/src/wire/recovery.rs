@@ -19,6 +19,16 @@ pub struct ParachuteSpec {
     /// Trigger to open, s.
     #[serde(default)]
     pub lag_s: f64,
+    /// The air the open canopy carries along, m³ (default 0): its added mass ρ V_a slows the
+    /// descent's response to a change of speed, not its steady speed. For a canopy of radius R
+    /// and height H, RocketPy 1.13.0 takes V_a = k_a (2/3)π R² H, with
+    /// k_a = 1.068 (1 − 1.465 p − 0.25975 p² + 1.2626 p³) for porosity p (ADR 0010 amendment).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub added_air_m3: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// Parachute triggers.
@@ -104,6 +114,7 @@ pub(super) fn build(chutes: &[ParachuteSpec]) -> Result<Vec<Parachute>, FieldErr
             cd_s_m2: positive(&format!("{p}.cd_s_m2"), c.cd_s_m2)?,
             trigger,
             lag_s: non_negative(&format!("{p}.lag_s"), c.lag_s)?,
+            added_air_m3: non_negative(&format!("{p}.added_air_m3"), c.added_air_m3)?,
         });
     }
 
