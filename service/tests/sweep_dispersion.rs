@@ -159,3 +159,35 @@ fn val_club_example_wind_from_the_west() {
     }
     assert!(agg["landing"]["east_m"]["mean"].as_f64().unwrap() > 200.0, "{}", agg["landing"]["east_m"]);
 }
+
+/// Thrust misalignment as a dispersion (ADR 0042): with `rocket.offsets` in the flight, its
+/// numbers are dispersed by pointer like any other. hpr98-l's rail points north (heading 0), so
+/// x_B is east and y_B the rail's lower side; a thrust line moved toward +y_B turns the nose
+/// about +x_B, away from the heading, and the rocket climbs less far north. So the apogee's
+/// northing falls with the sampled offset, run after run (measured: 1,055 m north at −6 mm,
+/// 378 m at 0, −353 m at +6 mm in single flights), and no run fails.
+#[test]
+fn val_thrust_misalignment_disperses_by_pointer() {
+    let mut flight: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    flight["rocket"]["offsets"] = json!({"thrust_m": [0.0, 0.0]});
+    let body = json!({
+        "flight": flight, "runs": 40, "seed": 5,
+        "dispersion": {"/rocket/offsets/thrust_m/1": {"normal": {"std": 0.003}}}
+    });
+    let (runs, agg) = sweep(body);
+    assert_eq!(agg["failed"]["total"], 0, "{}", agg["failed"]);
+    let mut by_offset: Vec<(f64, f64)> = runs
+        .iter()
+        .map(|r| {
+            (
+                r["sampled"]["/rocket/offsets/thrust_m/1"].as_f64().unwrap(),
+                r["summary"]["apogee_north_m"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    by_offset.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert!(by_offset[0].0 < -0.003 && by_offset[39].0 > 0.003, "{:?} … {:?}", by_offset[0], by_offset[39]);
+    for w in by_offset.windows(2) {
+        assert!(w[1].1 < w[0].1, "northing rose from {:?} to {:?}", w[0], w[1]);
+    }
+}

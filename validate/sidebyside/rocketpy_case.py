@@ -269,14 +269,27 @@ CONDITIONS = {
 }
 
 
+def condition(key):
+    """A recorded condition's key in its canonical form, or None: the converter's own reading
+    (`rocketpy.rs`, `trigger_condition`): the speed as vz, v_z or vertical_speed, a height as z,
+    h, height or altitude, always with asl or agl."""
+    parts = key.split("_")
+    if parts[-3:] == ["below", "m", "s"] and parts[:-3] in (["vz"], ["v", "z"], ["vertical", "speed"]):
+        return "vz_below_m_s"
+    if len(parts) == 4 and parts[0] in ("z", "h", "height", "altitude") and parts[3] == "m":
+        c = f"z_{parts[1]}_{parts[2]}_m"
+        return c if c in CONDITIONS else None
+    return None
+
+
 def trigger(t, path):
     """A parachute trigger: "apogee", a height above ground on descent, or a recorded function:
     every condition it records, all holding."""
     if isinstance(t, str) or isinstance(t, (int, float)):
         return t
     if isinstance(t, dict):
-        unknown = [k for k, v in t.items() if isinstance(v, (int, float)) and k not in CONDITIONS]
-        tests = [CONDITIONS[k](float(v)) for k, v in t.items() if k in CONDITIONS and v is not None]
+        unknown = [k for k, v in t.items() if isinstance(v, (int, float)) and condition(k) is None]
+        tests = [CONDITIONS[condition(k)](float(v)) for k, v in t.items() if condition(k) and v is not None]
         if tests and not unknown:
             return lambda p, h, y: all(c(p, h, y) for c in tests)
         if unknown:

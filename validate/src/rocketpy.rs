@@ -63,6 +63,24 @@ pub const FIN_CROSS_SECTION: CrossSectionSpec = CrossSectionSpec::Square;
 pub const TRIGGER_CONDITIONS: [&str; 5] =
     ["vz_below_m_s", "z_asl_above_m", "z_agl_above_m", "z_asl_below_m", "z_agl_below_m"];
 
+/// A trigger condition's key in its canonical form (`TRIGGER_CONDITIONS`), or `None` for a key
+/// hpr does not know. Besides the canonical keys, a record may spell each part of a key in
+/// another unambiguous way: the vertical speed as `vz`, `v_z` or `vertical_speed`, a height as
+/// `z`, `h`, `height` or `altitude`, always with its datum (`asl` or `agl`) and its relation
+/// (`above` or `below`). A height without a datum, or any other word, is not guessed.
+pub fn trigger_condition(key: &str) -> Option<&'static str> {
+    let parts: Vec<&str> = key.split('_').collect();
+    match parts.as_slice() {
+        ["vz", "below", "m", "s"] | ["v", "z", "below", "m", "s"] | ["vertical", "speed", "below", "m", "s"] => {
+            Some("vz_below_m_s")
+        }
+        [q, datum, relation, "m"] if matches!(*q, "z" | "h" | "height" | "altitude") => {
+            TRIGGER_CONDITIONS.iter().copied().find(|c| *c == format!("z_{datum}_{relation}_m"))
+        }
+        _ => None,
+    }
+}
+
 /// Which drag the flight flies: RocketPy's `drag_variants` key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DragVariant {
@@ -569,20 +587,32 @@ impl Case {
                 }
                 Value::Object(o)
                     if o.get("type").and_then(Value::as_str) == Some("python_function")
-                        || TRIGGER_CONDITIONS.iter().any(|k| o.contains_key(*k)) =>
+                        || o.keys().any(|k| trigger_condition(k).is_some()) =>
                 {
                     // A condition hpr does not know would be left out, and the parachute flown
                     // on the others: refused instead, as every number in the record is one.
-                    if let Some((key, _)) =
-                        o.iter().find(|(k, v)| v.is_number() && !TRIGGER_CONDITIONS.contains(&k.as_str()))
-                    {
-                        return Err(self.field_err(
-                            &format!("{path}/trigger/{key}"),
-                            format!("a condition hpr does not know (it knows {})", TRIGGER_CONDITIONS.join(", ")),
-                        ));
+                    let mut conditions = serde_json::Map::new();
+                    for (key, v) in o.iter().filter(|(_, v)| v.is_number()) {
+                        let Some(canonical) = trigger_condition(key) else {
+                            return Err(self.field_err(
+                                &format!("{path}/trigger/{key}"),
+                                format!(
+                                    "a condition hpr does not know (it knows {}; the speed may also be \
+                                     v_z or vertical_speed, a height h, height or altitude, always with \
+                                     asl or agl)",
+                                    TRIGGER_CONDITIONS.join(", ")
+                                ),
+                            ));
+                        };
+                        if conditions.insert(canonical.to_string(), v.clone()).is_some() {
+                            return Err(self.field_err(
+                                &format!("{path}/trigger/{key}"),
+                                format!("the condition {canonical} is given twice"),
+                            ));
+                        }
                     }
                     let num = |key: &str| -> Result<Option<f64>, ValidateError> {
-                        match o.get(key) {
+                        match conditions.get(key) {
                             None | Some(Value::Null) => Ok(None),
                             Some(v) => v
                                 .as_f64()

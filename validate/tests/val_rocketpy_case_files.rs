@@ -594,7 +594,30 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
         let conv = f.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(conv.flight.parachutes, numeric.flight.parachutes, "{below}");
     }
+    // Each part of a key may be spelt another unambiguous way (Valkyrie's record writes
+    // `height_agl_below_m`); a height without its datum is not guessed.
+    for (key, canonical) in [
+        ("vertical_speed_below_m_s", Some("vz_below_m_s")),
+        ("v_z_below_m_s", Some("vz_below_m_s")),
+        ("height_agl_below_m", Some("z_agl_below_m")),
+        ("altitude_asl_above_m", Some("z_asl_above_m")),
+        ("h_agl_above_m", Some("z_agl_above_m")),
+        ("height_below_m", None),
+        ("z_msl_below_m", None),
+        ("vz_above_m_s", None),
+    ] {
+        assert_eq!(hpr_validate::rocketpy::trigger_condition(key), canonical, "{key}");
+    }
+    let mut spelt = base.clone();
+    spelt.inputs["rocket"]["parachutes"][main]["trigger"] =
+        serde_json::json!({"type": "python_function", "vertical_speed_below_m_s": 0, "height_agl_below_m": 800});
+    let conv = spelt.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(conv.flight.parachutes, numeric.flight.parachutes);
     for (trig, says) in [
+        (
+            serde_json::json!({"type": "python_function", "vz_below_m_s": 0, "z_agl_below_m": 800, "height_agl_below_m": 800}),
+            "given twice",
+        ),
         (
             serde_json::json!({"type": "python_function", "vz_below_m_s": 0, "height_below_m": 800}),
             "/trigger/height_below_m",
