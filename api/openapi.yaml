@@ -2451,6 +2451,9 @@ components:
           description: RK4 step, s.
           format: double
           type: number
+        stop_at:
+          $ref: '#/components/schemas/StopAtSpec'
+          description: 'Where the flight ends: `ground` (default) or `apogee` (its summary then has no landing).'
         time_cap_s:
           description: Time cap, s.
           format: double
@@ -2566,6 +2569,12 @@ components:
       - count
       - percentiles
       type: object
+    StopAtSpec:
+      description: Where a flight ends.
+      enum:
+      - ground
+      - apogee
+      type: string
     Summary:
       description: |-
         A flight's whole-flight numbers (the last line of `POST /flights`, each sweep run's
@@ -2924,6 +2933,7 @@ components:
       - stalled_on_rail
       - time_cap
       - step_limit
+      - apogee
       type: string
     ThrustSpec:
       description: A thrust curve.

@@ -186,6 +186,8 @@ pub enum Termination {
     TimeCap,
     /// The step limit was reached.
     StepLimit,
+    /// It reached apogee, where the settings stop it (`StopAt::Apogee`).
+    Apogee,
 }
 
 impl Termination {
@@ -196,6 +198,7 @@ impl Termination {
             Termination::NoLiftoff => "no_liftoff",
             Termination::StalledOnRail => "stalled_on_rail",
             Termination::TimeCap => "time_cap",
+            Termination::Apogee => "apogee",
             Termination::StepLimit => "step_limit",
         }
     }

@@ -217,3 +217,24 @@ fn regress_an_opening_sample_carries_the_canopy() {
     let (_, peak6, _) = fly(1e-6);
     assert!((peak6 - peak8).abs() < 1e-4 * peak8, "peak {peak6} at 1e-6 against {peak8} at 1e-8");
 }
+
+/// `StopAt::Apogee` ends the flight at its apogee event: the same event, sample for sample, as
+/// the whole flight's (the flights are the same up to it), nothing recorded after it, its
+/// termination `Apogee`, and fewer derivative evaluations than the flight to the ground.
+#[test]
+fn regress_stop_at_apogee_ends_at_the_same_apogee() {
+    let mut whole = test_flight(Wind::Constant(Vec3::new(3.0, 0.0, 0.0)));
+    whole.parachutes.push(chute("drogue", 0.3, Trigger::Apogee, 1.0));
+    let mut up = whole.clone();
+    up.settings.stop_at = hpr_engine::sim::StopAt::Apogee;
+    let (mut rec_whole, mut rec_up) = (Memory::default(), Memory::default());
+    let out_whole = whole.run(&mut rec_whole).unwrap();
+    let out_up = up.run(&mut rec_up).unwrap();
+    assert_eq!((out_whole.termination, out_up.termination), (Termination::GroundHit, Termination::Apogee));
+    let apogee = |rec: &Memory| rec.events.iter().find(|e| e.kind == EventKind::Apogee).unwrap().sample;
+    let (a, b) = (apogee(&rec_whole), apogee(&rec_up));
+    assert_eq!((a.t_s.to_bits(), a.h_cm_m.to_bits()), (b.t_s.to_bits(), b.h_cm_m.to_bits()));
+    assert_eq!(rec_up.events.last().unwrap().kind, EventKind::Apogee);
+    assert!(rec_up.steps.iter().all(|s| s.t_s <= b.t_s));
+    assert!(out_up.evaluations < out_whole.evaluations, "{} vs {}", out_up.evaluations, out_whole.evaluations);
+}

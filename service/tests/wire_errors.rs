@@ -195,3 +195,27 @@ fn offsets_build_and_name_their_fields() {
     let e = serde_json::from_value::<Flight>(bad).unwrap_err().to_string();
     assert!(e.contains("unknown field `colour`"), "{e}");
 }
+
+/// `settings.stop_at` is a closed set: `apogee` builds a flight that ends at its apogee (the
+/// same apogee as the whole flight's), and another word is refused by the parser, naming both.
+#[test]
+fn stop_at_apogee_builds_and_other_words_are_refused() {
+    let mut v = example();
+    v["settings"] = json!({"stop_at": "apogee"});
+    let f: Flight = serde_json::from_value(v.clone()).expect("parses");
+    let sim = f.build().expect("builds");
+    assert_eq!(sim.settings.stop_at, hpr_engine::sim::StopAt::Apogee);
+    let mut rec = hpr_engine::recorder::Memory::default();
+    let out = sim.run(&mut rec).expect("flies");
+    assert_eq!(out.termination.name(), "apogee");
+    let whole: Flight = serde_json::from_value(example()).expect("parses");
+    let mut rec_whole = hpr_engine::recorder::Memory::default();
+    whole.build().expect("builds").run(&mut rec_whole).expect("flies");
+    let apogee = |r: &hpr_engine::recorder::Memory| {
+        r.events.iter().find(|e| e.kind == hpr_engine::recorder::EventKind::Apogee).expect("apogee").sample.h_cm_m
+    };
+    assert_eq!(apogee(&rec).to_bits(), apogee(&rec_whole).to_bits());
+    v["settings"]["stop_at"] = json!("burnout");
+    let e = serde_json::from_value::<Flight>(v).unwrap_err().to_string();
+    assert!(e.contains("unknown variant `burnout`, expected `ground` or `apogee`"), "{e}");
+}

@@ -30,7 +30,7 @@ use hpr_service::wire::{
     ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec,
     GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec,
     OffsetsSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec,
-    ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
+    StopAtSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -880,9 +880,9 @@ impl Case {
     /// hpr's settings from RocketPy's `Flight` arguments beyond the rail and its direction.
     /// `max_time` is where RocketPy's flight stops (Lince's example stops its first flight under
     /// the canopy, to go on from there with another rocket): hpr's time cap. RocketPy's own
-    /// integrator settings (`rtol`, `atol`, step limits, `time_overshoot`, `ode_solver`) and
-    /// `terminate_on_apogee` (hpr flies on; the report compares what RocketPy reached) leave the
-    /// flight as it is; hpr flies at its own tolerance (ADR 0011). Anything else, or a flight
+    /// integrator settings (`rtol`, `atol`, step limits, `time_overshoot`, `ode_solver`) leave the
+    /// flight as it is; hpr flies at its own tolerance (ADR 0011). `terminate_on_apogee` is
+    /// hpr's `stop_at: apogee`. Anything else, or a flight
     /// that starts from another's state (`initial_solution`), has no hpr form.
     fn flight_settings(&self, doc: &Value) -> Result<SettingsSpec, ValidateError> {
         let mut settings = SettingsSpec::default();
@@ -897,15 +897,14 @@ impl Case {
                     Some(t) if t > 0.0 && t.is_finite() => settings.time_cap_s = t,
                     _ => return Err(self.field_err(&field, "not a positive time")),
                 },
-                "rtol"
-                | "atol"
-                | "max_time_step"
-                | "min_time_step"
-                | "time_overshoot"
-                | "ode_solver"
-                | "verbose"
-                | "name"
-                | "terminate_on_apogee" => {}
+                "rtol" | "atol" | "max_time_step" | "min_time_step" | "time_overshoot" | "ode_solver" | "verbose"
+                | "name" => {}
+                // RocketPy's flight ends at its apogee, and hpr's then does too.
+                "terminate_on_apogee" => {
+                    if v.as_bool() == Some(true) {
+                        settings.stop_at = StopAtSpec::Apogee;
+                    }
+                }
                 "equations_of_motion" if v.as_str().is_none_or(|e| e == "standard") => {}
                 _ if v.is_null() => {}
                 // A second stage, or a flight after an event, goes on from another flight's state.

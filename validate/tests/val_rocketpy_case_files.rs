@@ -655,7 +655,7 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     // drifts") 2981.42 m, its apogee 1606.45 m south and its landing 1778.31 m south. The offsets
     // turn the rocket hard off the rail, where those faults weigh most (hpr is 4.7% under
     // RocketPy as it is). hpr is within 0.3% of the corrected apogee and 1% of its drifts
-    // (measured −0.07%, +0.65% and +0.52%): the offsets' moments are the same, the rest is the
+    // (measured −0.07%, +0.65% and +0.57%): the offsets' moments are the same, the rest is the
     // X
     let m = hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
     let (apogee, apogee_north, landing_north) =

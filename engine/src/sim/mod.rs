@@ -155,6 +155,19 @@ pub struct FlightSettings {
     /// Rosenbrock method RODASP at the same tolerance (default), where the explicit method's
     /// steps are held at its stability limit (decision 0018); `false` keeps Dormand–Prince.
     pub stiff_descent: bool,
+    /// Where the flight ends: on the ground (default) or at apogee.
+    pub stop_at: StopAt,
+}
+
+/// Where a flight ends.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StopAt {
+    /// Back on the ground (or at the time cap).
+    #[default]
+    Ground,
+    /// At apogee, its event and the rows up to it recorded: for a study of the climb, and as
+    /// RocketPy's `terminate_on_apogee`.
+    Apogee,
 }
 
 impl Default for FlightSettings {
@@ -166,6 +179,7 @@ impl Default for FlightSettings {
             rows_every_s: None,
             full_base_drag_under_power: false,
             stiff_descent: true,
+            stop_at: StopAt::Ground,
         }
     }
 }

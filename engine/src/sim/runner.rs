@@ -698,6 +698,10 @@ impl<'a> Runner<'a> {
                     Probe::Apogee => {
                         self.apogee_done = true;
                         self.emit(rec, EventKind::Apogee, *te, &ye)?;
+                        if sim.settings.stop_at == super::StopAt::Apogee {
+                            last_sample = self.sample(*te, &ye)?;
+                            break 'flight Termination::Apogee;
+                        }
                         for i in 0..sim.parachutes.len() {
                             if sim.parachutes[i].trigger == Trigger::Apogee {
                                 self.trigger(i, *te, rec, &ye)?;

@@ -243,6 +243,8 @@ pub enum Termination {
     TimeCap,
     /// The step limit was reached.
     StepLimit,
+    /// It reached apogee, where `settings.stop_at` stops it.
+    Apogee,
 }
 
 impl From<recorder::Termination> for Termination {
@@ -253,6 +255,7 @@ impl From<recorder::Termination> for Termination {
             recorder::Termination::StalledOnRail => Termination::StalledOnRail,
             recorder::Termination::TimeCap => Termination::TimeCap,
             recorder::Termination::StepLimit => Termination::StepLimit,
+            recorder::Termination::Apogee => Termination::Apogee,
         }
     }
 }
@@ -266,6 +269,7 @@ impl Termination {
             Termination::StalledOnRail => "stalled_on_rail",
             Termination::TimeCap => "time_cap",
             Termination::StepLimit => "step_limit",
+            Termination::Apogee => "apogee",
         }
     }
 }

@@ -28,7 +28,7 @@ pub use rocket::{
     NoseConeSpec, NoseShapeSpec, OffsetsSpec, PartMassSpec, PointMassSpec, RailButtonSpec, RocketSpec, TransitionSpec,
     TubeFinSetSpec,
 };
-pub use settings::{IntegratorSpec, SettingsSpec, FLIGHT_TOLERANCE, SWEEP_TOLERANCE};
+pub use settings::{IntegratorSpec, SettingsSpec, StopAtSpec, FLIGHT_TOLERANCE, SWEEP_TOLERANCE};
 
 use hpr_engine::sim::Simulation;
 use hpr_engine::vehicle::{Guide, Vehicle};

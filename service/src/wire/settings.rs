@@ -28,6 +28,24 @@ pub struct SettingsSpec {
     /// Step limit.
     #[serde(default = "steps")]
     pub max_steps: u64,
+    /// Where the flight ends: `ground` (default) or `apogee` (its summary then has no landing).
+    #[serde(default, skip_serializing_if = "is_ground")]
+    pub stop_at: StopAtSpec,
+}
+
+fn is_ground(s: &StopAtSpec) -> bool {
+    *s == StopAtSpec::Ground
+}
+
+/// Where a flight ends.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Default, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum StopAtSpec {
+    /// Back on the ground.
+    #[default]
+    Ground,
+    /// At apogee.
+    Apogee,
 }
 
 /// The tolerance of a flight whose settings give none (the spec's FlightSettings::default).
@@ -53,6 +71,7 @@ impl Default for SettingsSpec {
             rk4_step_s: rk4_step(),
             time_cap_s: cap(),
             max_steps: steps(),
+            stop_at: StopAtSpec::Ground,
         }
     }
 }
@@ -89,6 +108,10 @@ impl SettingsSpec {
             rows_every_s: None,
             full_base_drag_under_power: false,
             stiff_descent: true,
+            stop_at: match s.stop_at {
+                StopAtSpec::Ground => hpr_engine::sim::StopAt::Ground,
+                StopAtSpec::Apogee => hpr_engine::sim::StopAt::Apogee,
+            },
         };
         Ok(settings)
     }
