@@ -264,7 +264,7 @@ impl AirBrakes {
     /// wᵢ = dᵢ⁻³ over every point of the table, and the point's own value where the query falls on
     /// one (RocketPy 1.13.0 `ShepardNDPolation.evaluate`: `distances_sq ** (-1.5)`, an exact match
     /// returning its value). Every point weighs in, so it costs the table's size per call. The
-    /// sums run in `LANES` fixed lanes without a branch, so that they vectorize; a weight that is
+    /// sums run in `LANES` fixed lanes without a branch (`shepard_sums`); a weight that is
     /// infinite (a query on a point, or within about 1e-103 of one) is caught after them.
     fn shepard(&self, level: f64, mach: f64) -> f64 {
         let p = &self.points;

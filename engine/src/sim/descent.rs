@@ -179,8 +179,9 @@ impl rodas::PointMass<N> for Ctx<'_> {
         };
         let (_, rho) = drag(h_asl)?;
         let a_h = (drag(h_asl + DH_M)?.0 - drag(h_asl - DH_M)?.0) * (0.5 / DH_M);
-        // The share of the weight in the acceleration: 1 without added mass.
-        let weight_share = if added > 0.0 { m / (m + rho * added) } else { 1.0 };
+        // The share of the weight in the acceleration: exactly 1 without added mass (m + 0 = m),
+        // so the products below keep their bits then.
+        let weight_share = m / (m + rho * added);
         let up = local.up;
         let mut a_r = [[0.0; 3]; 3];
         for j in 0..3 {
@@ -188,7 +189,7 @@ impl rodas::PointMass<N> for Ctx<'_> {
             e[j] = DG_M;
             let g1 = earth.local(&(p_cm + Vec3::new(e[0], e[1], e[2]))).gravity;
             let dg = (g1 - local.gravity) * (1.0 / DG_M);
-            let dg = if added > 0.0 { dg * weight_share } else { dg };
+            let dg = dg * weight_share;
             let (dg, a_h, up) = ([dg.x(), dg.y(), dg.z()], [a_h.x(), a_h.y(), a_h.z()], [up.x(), up.y(), up.z()]);
             for i in 0..3 {
                 a_r[i][j] = dg[i] + a_h[i] * up[j];
@@ -196,7 +197,7 @@ impl rodas::PointMass<N> for Ctx<'_> {
         }
         let u = v - sim.env.wind.at_from(h_asl, &self.cursors.wind);
         let s = u.norm();
-        let k = if added > 0.0 { 0.5 * rho * cds / (m + rho * added) } else { 0.5 * rho * cds / m };
+        let k = 0.5 * rho * cds / (m + rho * added);
         let w = earth.rotation();
         let (u, w) = ([u.x(), u.y(), u.z()], [w.x(), w.y(), w.z()]);
         // [Ω]× v = Ω × v.
