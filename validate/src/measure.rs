@@ -130,8 +130,6 @@ struct Watch {
     p0: Vec3<Launch>,
     powered: (f64, f64),
     done: bool,
-    /// Whether the measures stop at apogee (RocketPy's flight does: `Converted::ends_at_apogee`).
-    ends_at_apogee: bool,
     m: Measured,
 }
 
@@ -174,8 +172,6 @@ impl Recorder for Watch {
                 self.m.apogee_time_s = Some(s.t_s);
                 self.m.apogee_east_m = Some(x);
                 self.m.apogee_north_m = Some(y);
-                // RocketPy's maxima are its flight's, which ended here.
-                self.done = self.ends_at_apogee;
             }
             EventKind::RailExit => self.m.hpr_rail_exit_time_s = Some(s.t_s),
             EventKind::Burnout { .. } => self.m.burnout_time_s = Some(self.m.burnout_time_s.unwrap_or(0.0).max(s.t_s)),
@@ -210,7 +206,6 @@ pub fn fly(c: &Converted) -> Result<Measured, ValidateError> {
         p0,
         powered: (ign, sim.vehicle.last_burnout_s()),
         done: false,
-        ends_at_apogee: c.ends_at_apogee,
         m: Measured::default(),
     };
     let out = sim.run(&mut w).map_err(|e| ValidateError::Flight { reason: e.to_string() })?;

@@ -153,9 +153,6 @@ pub struct Converted {
     /// Whether the environment flown is a weather profile (`real`: a table atmosphere and wind
     /// against height) or RocketPy's standard atmosphere with a constant wind.
     pub weather: Weather,
-    /// RocketPy's flight ends at its apogee (`terminate_on_apogee`): hpr flies on, and its
-    /// measures stop there as RocketPy's do.
-    pub ends_at_apogee: bool,
 }
 
 /// What air a converted flight flies.
@@ -873,7 +870,6 @@ impl Case {
             trigger_heights_m,
             trigger_lift_m: lift,
             weather,
-            ends_at_apogee: doc["flight_kwargs"]["terminate_on_apogee"].as_bool() == Some(true),
         })
     }
 

@@ -676,13 +676,17 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     off_axis.inputs["rocket"]["eccentricity"] = ecc(0.0, 0.0, 0.0, 0.0);
     assert_eq!(off_axis.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}")).flight, numeric.flight);
 
-    // RocketPy's flight ended at apogee (`terminate_on_apogee`, its SEB example): hpr flies on,
-    // and its measures end there too (its maxima were its whole flight's, descent included).
+    // RocketPy's flight ended at apogee (`terminate_on_apogee`, its SEB example): hpr's ends there
+    // too (`stop_at: apogee`), with the whole flight's apogee and maxima, and no landing (its
+    // maxima had been its whole flight's, descent included).
     let whole = hpr_validate::measure::fly(&numeric).unwrap_or_else(|e| panic!("{e}"));
     let mut to_apogee = base.clone();
     to_apogee.inputs["flight_kwargs"]["terminate_on_apogee"] = true.into();
     let conv = to_apogee.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("{e}"));
-    assert!(conv.ends_at_apogee && !numeric.ends_at_apogee);
+    assert_eq!(
+        (conv.flight.settings.stop_at, numeric.flight.settings.stop_at),
+        (hpr_service::wire::StopAtSpec::Apogee, hpr_service::wire::StopAtSpec::Ground)
+    );
     let up = hpr_validate::measure::fly(&conv).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((up.apogee_agl_m, up.max_speed_m_s), (whole.apogee_agl_m, whole.max_speed_m_s));
     assert!(whole.impact_time_s.is_some() && up.impact_time_s.is_none(), "{:?}", up.impact_time_s);
