@@ -1238,6 +1238,69 @@ components:
       - points_m
       - body_radius_m
       type: object
+    FreeStartSpec:
+      additionalProperties: false
+      description: |-
+        A state to start the flight from, in free flight: the fields a flight's rows give (the
+        launch frame from the pad: east, north, up), at a time on the flight's own clock.
+      properties:
+        east_m:
+          description: The point east of the pad, m.
+          format: double
+          type: number
+        north_m:
+          description: North of the pad, m.
+          format: double
+          type: number
+        omega_rad_s:
+          description: Body rates, rad/s.
+          items:
+            format: double
+            type: number
+          type: array
+        point:
+          $ref: '#/components/schemas/StartPointSpec'
+          description: The point the position and velocity are of.
+        q_wxyz:
+          description: |-
+            Attitude quaternion body → launch frame (w, x, y, z), of unit length within 1e-3 (it is
+            normalized).
+          items:
+            format: double
+            type: number
+          type: array
+        t_s:
+          description: |-
+            Time of the start, s, on the clock the motors' `ignition_s` and the parachutes' times
+            use: a motor whose burn is over by then has burnt out.
+          format: double
+          type: number
+        up_m:
+          description: Up from the pad (launch frame), m.
+          format: double
+          type: number
+        v_east_m_s:
+          description: Its velocity east, m/s.
+          format: double
+          type: number
+        v_north_m_s:
+          description: North, m/s.
+          format: double
+          type: number
+        v_up_m_s:
+          description: Up, m/s.
+          format: double
+          type: number
+      required:
+      - t_s
+      - east_m
+      - north_m
+      - up_m
+      - v_east_m_s
+      - v_north_m_s
+      - v_up_m_s
+      - q_wxyz
+      type: object
     Geometry:
       description: |-
         A GeoJSON polygon geometry (RFC 7946 §3.1.6–3.1.7): rings of [longitude, latitude]
@@ -1503,6 +1566,13 @@ components:
       additionalProperties: false
       description: The rail.
       properties:
+        free_start:
+          oneOf:
+          - $ref: '#/components/schemas/FreeStartSpec'
+            description: |-
+              A start in free flight from a given state instead of the rail (an air start, a stage
+              after separation, a flight resumed from a row of another): the rail is then not flown.
+          - type: 'null'
         friction:
           description: Coulomb friction coefficient.
           format: double
@@ -2530,6 +2600,13 @@ components:
       - static_margin_liftoff_cal
       - static_margin_burnout_cal
       type: object
+    StartPointSpec:
+      description: The body point of a free start's position and velocity.
+      enum:
+      - centre_of_mass
+      - centre_of_dry_mass
+      - nose_tip
+      type: string
     Stats:
       description: Statistics of one quantity over the runs that have it.
       properties:

@@ -219,3 +219,83 @@ fn stop_at_apogee_builds_and_other_words_are_refused() {
     let e = serde_json::from_value::<Flight>(v).unwrap_err().to_string();
     assert!(e.contains("unknown variant `burnout`, expected `ground` or `apogee`"), "{e}");
 }
+
+/// The free start of a flight at `s`, one of its own samples, as the wire takes it: the fields a
+/// row prints (the centre of mass, its velocity, the attitude and the body rates).
+fn free_start_of(s: &hpr_engine::recorder::Sample) -> Value {
+    json!({
+        "t_s": s.t_s,
+        "east_m": s.r_cm.x(), "north_m": s.r_cm.y(), "up_m": s.r_cm.z(),
+        "v_east_m_s": s.v_cm.x(), "v_north_m_s": s.v_cm.y(), "v_up_m_s": s.v_cm.z(),
+        "q_wxyz": s.q_wxyz,
+        "omega_rad_s": [s.omega.x(), s.omega.y(), s.omega.z()],
+    })
+}
+
+/// A flight resumed from one of its own rows (`launch.free_start`, ADR 0043) flies on as the
+/// whole flight did: from the coast (10 s) and from inside the burn (2 s, the parametric motor
+/// burning to 3.2 s), its apogee and landing are the whole flight's to within the integration
+/// error. The restart adds a stop at the row's time and so another step sequence: measured
+/// 1.5e-5 m (apogee) and 2.2e-6 m (landing). 1 mm is the scale of hpr's error at 1e-8 against
+/// its 1e-12 flights (docs/perf.md, the work–precision tables) and far below a wrong point (the
+/// nose tip for the centre of mass moves the start by 1.4 m) or a wrong mass state.
+#[test]
+fn free_start_resumes_a_flight_from_its_own_row() {
+    use hpr_engine::recorder::{EventKind, Memory, Sample};
+    let whole: Flight = serde_json::from_value(example()).expect("parses");
+    let mut sim = whole.build().expect("builds");
+    sim.settings.rows_every_s = Some(0.5);
+    let mut rec = Memory::default();
+    sim.run(&mut rec).expect("flies");
+    let event = |r: &Memory, k: EventKind| -> Sample { r.events.iter().find(|e| e.kind == k).expect("event").sample };
+    let (apogee, ground) = (event(&rec, EventKind::Apogee), event(&rec, EventKind::GroundHit));
+    for at in [2.0, 10.0] {
+        let row = *rec.rows.iter().find(|s| (s.t_s - at).abs() < 1e-6).expect("a row there");
+        let mut v = example();
+        v["launch"]["free_start"] = free_start_of(&row);
+        let f: Flight = serde_json::from_value(v).expect("parses");
+        let mut r = Memory::default();
+        let out = f.build().expect("builds").run(&mut r).expect("flies");
+        assert_eq!(out.termination.name(), "ground_hit");
+        assert!(!r.events.iter().any(|e| e.kind == EventKind::Liftoff || e.kind == EventKind::RailExit));
+        let (a, g) = (event(&r, EventKind::Apogee), event(&r, EventKind::GroundHit));
+        let da = a.h_cm_m - apogee.h_cm_m;
+        let dg = (g.r_cm - ground.r_cm).norm();
+        eprintln!("from {at} s: apogee {da:+.3e} m, at {:+.3e} s; landing {dg:.3e} m", a.t_s - apogee.t_s);
+        assert!(da.abs() < 1e-3, "from {at} s: apogee {da:+e} m from the whole flight's");
+        assert!(dg < 1e-3, "from {at} s: landing {dg:e} m from the whole flight's");
+    }
+}
+
+/// A free start's fields are checked with their paths: a quaternion far from unit length, a
+/// time before the flight's start, a centre of mass below the pad or at no finite height
+/// (1e300 m up overflows the geodetic conversion), a point not in the set, an unknown field.
+#[test]
+fn free_start_names_its_bad_fields() {
+    let start = json!({
+        "t_s": 5.0, "east_m": 10.0, "north_m": 0.0, "up_m": 800.0,
+        "v_east_m_s": 0.0, "v_north_m_s": 0.0, "v_up_m_s": 150.0,
+        "q_wxyz": [1.0, 0.0, 0.0, 0.0],
+    });
+    let with = |edit: &dyn Fn(&mut Value)| {
+        let mut v = example();
+        let mut s = start.clone();
+        edit(&mut s);
+        v["launch"]["free_start"] = s;
+        v
+    };
+    let f: Flight = serde_json::from_value(with(&|_| {})).expect("parses");
+    f.build().expect("a vertical start at 800 m builds");
+    let e = build_err(with(&|s| s["q_wxyz"] = json!([2.0, 0.0, 0.0, 0.0])));
+    assert!(e.starts_with("launch.free_start.q_wxyz: has length 2"), "{e}");
+    let e = build_err(with(&|s| s["t_s"] = json!(-1.0)));
+    assert!(e.starts_with("launch.free_start.t_s: must be at or after"), "{e}");
+    let e = build_err(with(&|s| s["up_m"] = json!(-50.0)));
+    assert!(e.starts_with("launch.free_start.up_m: puts the centre of mass below the pad"), "{e}");
+    let e = build_err(with(&|s| s["up_m"] = json!(1e300)));
+    assert!(e.starts_with("launch.free_start.up_m: puts the centre of mass at no finite height"), "{e}");
+    let e = serde_json::from_value::<Flight>(with(&|s| s["point"] = json!("tail"))).unwrap_err().to_string();
+    assert!(e.contains("unknown variant `tail`"), "{e}");
+    let e = serde_json::from_value::<Flight>(with(&|s| s["speed"] = json!(1))).unwrap_err().to_string();
+    assert!(e.contains("unknown field `speed`"), "{e}");
+}

@@ -62,6 +62,9 @@ pub struct Measured {
     pub rail_exit_speed_m_s: Option<f64>,
     /// hpr's own rail exit (the last guide off the rail), s.
     pub hpr_rail_exit_time_s: Option<f64>,
+    /// Whether the flight starts in free flight from a given state (RocketPy's
+    /// `initial_solution`): it has no rail, and RocketPy's "rail exit" is its start.
+    pub starts_free: bool,
     /// Burnout, s.
     pub burnout_time_s: Option<f64>,
     /// RocketPy's impact (D back at its launch height): time, s.
@@ -95,8 +98,11 @@ pub fn simulation(c: &Converted) -> Result<Simulation, ValidateError> {
     let earth = sim.env.earth.clone();
     let h0 = earth.height_m(&dry_cg_on_pad(&sim));
     let travel = c.rail_exit_travel_m;
-    sim.user_events
-        .push(UserEvent { name: RAIL_EXIT_EVENT.into(), f: Arc::new(move |s: &Sample| s.rail_travel_m - travel) });
+    // A flight that starts free has no rail to leave.
+    if sim.free_start.is_none() {
+        sim.user_events
+            .push(UserEvent { name: RAIL_EXIT_EVENT.into(), f: Arc::new(move |s: &Sample| s.rail_travel_m - travel) });
+    }
     // D's height falling through its launch height, armed only on the way down in free flight or
     // under a parachute, so that the start (where it is zero) and the climb cannot fire it: it is
     // −1 while unarmed and negative from apogee until it crosses.
@@ -206,7 +212,7 @@ pub fn fly(c: &Converted) -> Result<Measured, ValidateError> {
         p0,
         powered: (ign, sim.vehicle.last_burnout_s()),
         done: false,
-        m: Measured::default(),
+        m: Measured { starts_free: sim.free_start.is_some(), ..Measured::default() },
     };
     let out = sim.run(&mut w).map_err(|e| ValidateError::Flight { reason: e.to_string() })?;
     w.m.termination = out.termination.name().to_string();

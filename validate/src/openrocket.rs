@@ -921,6 +921,7 @@ impl Design {
             inclination_deg: 90.0 - opt("launch_rod_angle_rad")?.to_degrees(),
             heading_deg: opt("launch_rod_direction_rad")?.to_degrees(),
             friction: 0.0,
+            free_start: None,
         };
         let flight = serde_json::from_value::<Flight>(serde_json::json!({
             "rocket": rocket.spec,

@@ -195,6 +195,9 @@ pub fn compare(case: &str, variant: &str, wind: &str, results: &Value, m: &Measu
     };
     // Whether the flights' ends are compared (scored) at all.
     let ends = !stopped_early || same_end;
+    // A flight that starts free (RocketPy's `initial_solution`) has no rail: RocketPy's rail exit
+    // is its start state, not something either code computed.
+    let railed = !m.starts_free;
     let spec: Vec<Spec> = vec![
         ("apogee_m_agl", "m", m.apogee_agl_m, Tol::Rel, true, 0.0),
         ("apogee_time_s", "s", m.apogee_time_s, Tol::Rel, true, 0.0),
@@ -202,7 +205,7 @@ pub fn compare(case: &str, variant: &str, wind: &str, results: &Value, m: &Measu
         ("max_mach", "", Some(m.max_mach), Tol::Rel, false, 0.0),
         ("max_acceleration_power_on_m_s2", "m/s²", Some(m.max_accel_powered_m_s2), Tol::Rel, true, 0.0),
         ("out_of_rail_time_s", "s", m.rail_exit_time_s, Tol::Rel, false, 0.0),
-        ("out_of_rail_speed_m_s", "m/s", m.rail_exit_speed_m_s, Tol::Rel, true, 0.0),
+        ("out_of_rail_speed_m_s", "m/s", m.rail_exit_speed_m_s, Tol::Rel, railed, 0.0),
         ("burnout_time_s", "s", m.burnout_time_s, Tol::Rel, false, 0.0),
         ("impact_time_s", "s", end(m.impact_time_s, m.end_time_s), Tol::Rel, ends, 0.0),
         ("impact_speed_m_s", "m/s", end(m.impact_speed_m_s, m.end_speed_m_s), Tol::Rel, ends, 0.0),

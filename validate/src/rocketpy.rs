@@ -28,9 +28,9 @@ use std::path::{Path, PathBuf};
 use hpr_service::wire::{
     AeroSpec, AirBrakesSpec, AtmosphereSpec, BodyTubeSpec, BrakeInterpolationSpec, BrakeModeSpec, CdSpec,
     ComponentSpec, CrossSectionSpec, EllipticalFinSetSpec, EnvironmentSpec, FinSetSpec, Flight, FreeFormFinSetSpec,
-    GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec, NoseShapeSpec,
-    OffsetsSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec, SettingsSpec,
-    StopAtSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
+    FreeStartSpec, GrainsSpec, GravitySpec, LaunchSpec, MassOverrideSpec, MotorSpec, NormalForceSpec, NoseConeSpec,
+    NoseShapeSpec, OffsetsSpec, ParachuteSpec, PartMassSpec, PropellantTableSpec, RailButtonSpec, RocketSpec,
+    SettingsSpec, StartPointSpec, StopAtSpec, ThrustSpec, TransitionSpec, TriggerSpec, WindSpec,
 };
 use serde_json::Value;
 
@@ -213,8 +213,8 @@ impl Case {
         let env = doc["environments"]
             .get(environment)
             .ok_or_else(|| self.field_err("environments", format!("no environment {environment:?}")))?;
-        // The flight's arguments first: one with no hpr form (a flight from another's state)
-        // is the reason a case cannot fly, whatever else it lacks.
+        // The flight's arguments first: one with no hpr form is the reason a case cannot fly,
+        // whatever else it lacks.
         let settings = self.flight_settings(doc)?;
         let sigma = match self.str_at(rocket, "/coordinate_system_orientation")? {
             "tail_to_nose" => 1.0,
@@ -775,6 +775,7 @@ impl Case {
             inclination_deg: angle("inclination", 80.0)?,
             heading_deg: angle("heading", 90.0)?,
             friction: 0.0,
+            free_start: None,
         };
         let air_brakes = self.air_brakes(rocket)?;
         let mut flight = Flight {
@@ -863,6 +864,15 @@ impl Case {
                 _ => {}
             }
         }
+        // RocketPy's frame has its origin at the centre of dry mass on the pad, hpr's at the rail's
+        // foot: a state RocketPy starts from is moved by where that centre sits in hpr's.
+        let pad_dry_cg = crate::measure::dry_cg_on_pad(&sim);
+        flight.launch.free_start = self.initial_solution(
+            doc,
+            self.roll_deg(rocket, sigma)?,
+            self.num_at(env, "/elevation_m")?,
+            [pad_dry_cg.x(), pad_dry_cg.y(), pad_dry_cg.z()],
+        )?;
         Ok(Converted {
             flight,
             inputs,
@@ -903,12 +913,9 @@ impl Case {
                 }
                 "equations_of_motion" if v.as_str().is_none_or(|e| e == "standard") => {}
                 _ if v.is_null() => {}
-                // A second stage, or a flight after an event, goes on from another flight's state.
-                "initial_solution" => {
-                    return Err(
-                        self.field_err(&field, "a flight that starts from another flight's state has no hpr form")
-                    )
-                }
+                // A second stage, or a flight after an event, goes on from another flight's state:
+                // hpr's free start (`Case::initial_solution`).
+                "initial_solution" => {}
                 _ => return Err(self.field_err(&field, format!("{} has no hpr form", sources::describe(v)))),
             }
         }
@@ -1074,13 +1081,23 @@ impl Case {
         if [cx, cy, tx, ty].iter().all(|&v| v == 0.0) {
             return Ok(None);
         }
-        let phi_deg = match rocket["rail_buttons"].as_array().and_then(|v| v.first()) {
+        let phi_deg = self.roll_deg(rocket, sigma)?;
+        let (s, c) = phi_deg.to_radians().sin_cos();
+        let turn = |x: f64, y: f64| [c * x - s * y, s * x + c * y];
+        Ok(Some(OffsetsSpec { aero_m: turn(cx, cy), thrust_m: turn(tx, ty) }))
+    }
+
+    /// The angle φ by which RocketPy's body axes are rolled from hpr's (v_hpr = R_z(φ) v_rp):
+    /// `Flight`'s initial spin angle, the first rail buttons' angular position tail to nose,
+    /// 360° − it nose to tail, 0 without rail buttons (RocketPy 1.13.0 `Flight`'s initial state).
+    fn roll_deg(&self, rocket: &Value, sigma: f64) -> Result<f64, ValidateError> {
+        Ok(match rocket["rail_buttons"].as_array().and_then(|v| v.first()) {
             None => 0.0,
             Some(b) => {
                 let a = b["angular_position"].as_f64().ok_or_else(|| {
                     self.field_err(
                         "/rocket/rail_buttons/0/angular_position",
-                        "missing or not a number: RocketPy rolls its body axes, and so the eccentricities, by it",
+                        "missing or not a number: RocketPy rolls its body axes by it",
                     )
                 })?;
                 if sigma > 0.0 {
@@ -1089,10 +1106,32 @@ impl Case {
                     360.0 - a
                 }
             }
+        })
+    }
+
+    /// RocketPy's `initial_solution` (a flight that goes on from another's state: a second
+    /// stage, a flight after an event) as hpr's free start, or `None` without one.
+    fn initial_solution(
+        &self,
+        doc: &Value,
+        roll_deg: f64,
+        elevation_m: f64,
+        pad_dry_cg: [f64; 3],
+    ) -> Result<Option<FreeStartSpec>, ValidateError> {
+        let field = "flight_kwargs.initial_solution";
+        let v = match doc["flight_kwargs"].get("initial_solution") {
+            None | Some(Value::Null) => return Ok(None),
+            Some(v) => v,
         };
-        let (s, c) = phi_deg.to_radians().sin_cos();
-        let turn = |x: f64, y: f64| [c * x - s * y, s * x + c * y];
-        Ok(Some(OffsetsSpec { aero_m: turn(cx, cy), thrust_m: turn(tx, ty) }))
+        let state: Vec<f64> = v
+            .as_array()
+            .filter(|a| a.len() == 14)
+            .and_then(|a| a.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>())
+            .ok_or_else(|| {
+                self.field_err(field, "not the 14 numbers [t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3]")
+            })?;
+        let state: [f64; 14] = state.try_into().expect("14 numbers");
+        Ok(Some(free_start_of_rocketpy_state(&state, roll_deg, elevation_m, pad_dry_cg)))
     }
 
     /// The air brakes the rocket carries (`rocket.air_brakes`): RocketPy's `AirBrakes` with its
@@ -1578,5 +1617,36 @@ fn nonzero_under(v: &Value, path: &str, pick: &dyn Fn(&str) -> bool) -> Option<(
             }
         }),
         _ => None,
+    }
+}
+
+/// A RocketPy state [t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3] (RocketPy 1.13.0
+/// `Flight.initial_solution`: the centre of dry mass in RocketPy's launch frame, x east, y north,
+/// z above sea level, its velocity, the quaternion body → launch frame, the body rates) as
+/// hpr's free start of the centre of dry mass. `pad_dry_cg` is that centre on the pad in hpr's
+/// launch frame (RocketPy's origin; hpr's is the rail's foot), `elevation_m` RocketPy's site
+/// height. RocketPy's body axes are hpr's rolled by φ = `roll_deg` (v_hpr = R_z(φ) v_rp,
+/// `Case::roll_deg`), so R_hpr = R_rp R_z(−φ): q_hpr = q_rp ⊗ (cos φ/2, 0, 0, −sin φ/2) (the
+/// Hamilton product; Kuipers 1999, eq. 5.3) and ω_hpr = R_z(φ) ω_rp.
+pub fn free_start_of_rocketpy_state(
+    state: &[f64; 14],
+    roll_deg: f64,
+    elevation_m: f64,
+    pad_dry_cg: [f64; 3],
+) -> FreeStartSpec {
+    let [t, x, y, z, vx, vy, vz, w, qx, qy, qz, p, q, r] = *state;
+    let (s, c) = (0.5 * roll_deg.to_radians()).sin_cos();
+    let (sp, cp) = roll_deg.to_radians().sin_cos();
+    FreeStartSpec {
+        t_s: t,
+        point: StartPointSpec::CentreOfDryMass,
+        east_m: pad_dry_cg[0] + x,
+        north_m: pad_dry_cg[1] + y,
+        up_m: pad_dry_cg[2] + (z - elevation_m),
+        v_east_m_s: vx,
+        v_north_m_s: vy,
+        v_up_m_s: vz,
+        q_wxyz: [w * c + qz * s, qx * c - qy * s, qy * c + qx * s, qz * c - w * s],
+        omega_rad_s: [cp * p - sp * q, sp * p + cp * q, r],
     }
 }

@@ -556,8 +556,8 @@ fn regress_nose_kinds_are_rocketpys_profiles() {
 /// - a thrust file hpr's reader refuses (Lince's `.eng` has no RASP header): RocketPy's curve as
 ///   used is flown, with a line saying why;
 /// - `flight_kwargs.max_time` (Lince's first flight stops under its canopy): hpr's time cap, and
-///   the report compares RocketPy's last state with hpr's at that time; an argument with no
-///   hpr form is an error naming it;
+///   the report compares RocketPy's last state with hpr's at that time; an `initial_solution`
+///   that is not a state is an error naming it (ADR 0043 flies one that is);
 /// - a trigger function "descending and below a height" is RocketPy's height trigger, and a
 ///   condition hpr does not know is refused (Faraday's and Valkyrie's mains);
 /// - an inertia no rigid body has (Halcyon's) is refused naming the case's field; RocketPy's
@@ -806,6 +806,6 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     bad["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0]);
     std::fs::write(&path, bad.to_string()).unwrap();
     let err = Case::load(&path).unwrap().convert(DragVariant::A, "calm").unwrap_err().to_string();
-    assert!(err.contains("flight_kwargs.initial_solution") && err.contains("another flight's state"), "{err}");
+    assert!(err.contains("flight_kwargs.initial_solution") && err.contains("the 14 numbers"), "{err}");
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -15,6 +15,8 @@
 use std::path::PathBuf;
 
 use hpr_validate::report::{Comparison, Verdict, DRIFT_FLOOR_M, DRIFT_REL_TOL, REL_TOL};
+use hpr_validate::rocketpy::{Case, Converted, DragVariant};
+use serde_json::Value;
 
 fn cases_dir() -> PathBuf {
     let root = std::env::var_os("HPR_REFERENCE_DIR")
@@ -90,4 +92,95 @@ fn val_rocketpy_whole_flights_calm_drift() {
     assert!(scored >= 32 - gaps, "expected at least {} scored drift components, found {scored}", 32 - gaps);
     let f = failures(&all, is_drift);
     assert!(f.is_empty(), "{} drift components outside tolerance:\n{}", f.len(), f.join("\n"));
+}
+
+// RocketPy's `initial_solution` (a flight that goes on from a given state: a second stage, a
+// flight after an event) flown as hpr's free start (ADR 0043), checked on RocketPy's own states:
+// `calisto_trajectory.csv` holds its state [t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3]
+// in calm air with its own drag every 0.1 s, to ten significant digits.
+
+/// RocketPy's state of Calisto at `t` s (a row of its trajectory).
+fn rocketpy_state(t: f64) -> Vec<f64> {
+    let path = cases_dir().join("calisto_trajectory.csv");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,x,y,z,vx,vy,vz,e0,e1,e2,e3,w1,w2,w3"), "{}: header", path.display());
+    lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().expect("a number")).collect::<Vec<f64>>())
+        .find(|row| (row[0] - t).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no state at {t} s"))
+}
+
+/// Calisto converted (its own drag, calm air) to start from RocketPy's state at `t`.
+fn calisto_from(t: f64) -> Converted {
+    let path = cases_dir().join("calisto_inputs.json");
+    let mut case = Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    case.inputs["flight_kwargs"]["initial_solution"] = rocketpy_state(t).into();
+    case.convert(DragVariant::A, "calm").unwrap_or_else(|e| panic!("from {t} s: {e}"))
+}
+
+/// RocketPy's own state on the pad, read as a free start, is hpr's pad: its quaternion is the
+/// rail's attitude (85° up, heading 0) once the 45° roll of RocketPy's body axes (Calisto's rail
+/// buttons) is taken out, and its point is the centre of dry mass on the pad. The quaternion
+/// matches to the CSV's ten digits (5e-11 a component; measured 2.6e-11), so 1e-9; a roll
+/// turned the wrong way would be off by sin 45° = 0.7 in its z component, and a missing origin
+/// shift by the centre's 1.15 m above the rail's foot.
+#[test]
+fn val_rocketpy_state_on_the_pad_is_hprs_pad() {
+    let c = calisto_from(0.0);
+    let fs = c.flight.launch.free_start.clone().expect("a free start");
+    let sim = c.flight.build().expect("builds");
+    let pad = sim.pad_state();
+    let q = fs.q_wxyz;
+    // q and −q are the same attitude.
+    let sign = if q[0] * pad[6] < 0.0 { -1.0 } else { 1.0 };
+    for i in 0..4 {
+        assert!((sign * q[i] - pad[6 + i]).abs() < 1e-9, "q[{i}]: {} against hpr's pad {}", q[i], pad[6 + i]);
+    }
+    let d = hpr_validate::measure::dry_cg_on_pad(&sim);
+    assert_eq!([fs.east_m, fs.north_m, fs.up_m], [d.x(), d.y(), d.z()]);
+    assert_eq!([fs.v_east_m_s, fs.v_north_m_s, fs.v_up_m_s], [0.0; 3]);
+}
+
+/// Started from RocketPy's own state in the coast (5 s, after the 3.9 s burn) and at its
+/// height (10 s), hpr flies Calisto's rest as RocketPy flew it: what the whole flights differ
+/// by on the rail and in the burn (docs/validation.md) is gone, and the same equations of the
+/// coast and descent remain. Measured: apogee +0.004 % and +0.001 %, its time +0.003 % and
+/// +0.001 %, impact +0.006 % and +0.004 %, the landing 0.56 m from RocketPy's over its 662 m
+/// drift. 0.01 % on the apogee and times, and 1.5 m on the landing, fail for the start's
+/// origin left at the rail's foot (the centre of dry mass sits 1.15 m higher on the pad, 0.035 %
+/// of the apogee) while keeping room for the CSV's ten-digit state.
+#[test]
+fn val_rocketpy_calisto_from_rocketpys_state_in_the_coast() {
+    let results: Value = serde_json::from_str(
+        &std::fs::read_to_string(cases_dir().join("calisto_a_calm.json")).expect("RocketPy's results"),
+    )
+    .expect("JSON");
+    let rp = |k: &str| results[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    for t in [5.0, 10.0] {
+        let c = calisto_from(t);
+        let m = hpr_validate::measure::fly(&c).expect("flies");
+        assert!(m.starts_free && m.rail_exit_time_s.is_none(), "from {t} s: no rail");
+        let rel = |ours: Option<f64>, k: &str| {
+            let theirs = rp(k);
+            let d = (ours.unwrap_or_else(|| panic!("from {t} s: no {k}")) - theirs) / theirs;
+            assert!(d.abs() < 1e-4, "from {t} s: {k} {:+.4}% from RocketPy's", 100.0 * d);
+        };
+        rel(m.apogee_agl_m, "apogee_m_agl");
+        rel(m.apogee_time_s, "apogee_time_s");
+        rel(m.impact_time_s, "impact_time_s");
+        let (e, n) = (m.landing_east_m.expect("landing"), m.landing_north_m.expect("landing"));
+        let off = (e - rp("landing_x_m_east")).hypot(n - rp("landing_y_m_north"));
+        assert!(off < 1.5, "from {t} s: landing {off:.3} m from RocketPy's");
+    }
+}
+
+/// A state that is not RocketPy's 14 numbers is refused with the field and the form it needs.
+#[test]
+fn regress_initial_solution_not_a_state_is_refused() {
+    let path = cases_dir().join("calisto_inputs.json");
+    let mut case = Case::load(&path).expect("loads");
+    case.inputs["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0, 2.0]);
+    let e = case.convert(DragVariant::A, "calm").expect_err("refused").to_string();
+    assert!(e.contains("flight_kwargs.initial_solution") && e.contains("14 numbers"), "{e}");
 }

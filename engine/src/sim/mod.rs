@@ -134,6 +134,18 @@ pub struct FreeStart {
     pub omega: Vec3<Body>,
 }
 
+/// The body point a free start's position and velocity are given at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StartPoint {
+    /// The centre of mass at the start time, propellant included: the point a flight's rows
+    /// give, so that a row starts a flight where it was.
+    CentreOfMass,
+    /// The centre of dry mass (the airframe and the motors' cases): RocketPy's state.
+    CentreOfDryMass,
+    /// The nose tip, the point the state integrates.
+    NoseTip,
+}
+
 /// The shortest row interval, s: the rows' clock advances by additions of it, which a much
 /// smaller interval would not move (1 + 1e-20 = 1), and a microsecond is finer than any sensor.
 pub const MIN_ROW_INTERVAL_S: f64 = 1e-6;
@@ -408,6 +420,30 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// The free start whose `point` is at `r` with velocity `v` (launch frame) at `t_s`, the
+    /// body at `attitude` turning at `omega`. The nose tip is the point less its body vector d
+    /// from the nose: r_O = r − R d and, the body being rigid at that instant, v_O = v − R (ω × d)
+    /// (the velocity the flight's samples give the centre of mass, so a row's point maps back).
+    pub fn free_start_at(
+        &self,
+        point: StartPoint,
+        t_s: f64,
+        r: Vec3<Launch>,
+        v: Vec3<Launch>,
+        attitude: Attitude,
+        omega: Vec3<Body>,
+    ) -> FreeStart {
+        let d = match point {
+            StartPoint::CentreOfMass => self.vehicle.mass_props(t_s, &self.burning_at(t_s)).r,
+            StartPoint::CentreOfDryMass => {
+                let (m, first, _) = self.vehicle.dry_moments();
+                first / m
+            }
+            StartPoint::NoseTip => Vec3::zeros(),
+        };
+        FreeStart { t_s, r_o: r - attitude.apply(&d), v_o: v - attitude.apply(&omega.cross(&d)), attitude, omega }
     }
 
     fn burning_at(&self, t: f64) -> Vec<bool> {

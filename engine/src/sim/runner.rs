@@ -559,6 +559,12 @@ impl<'a> Runner<'a> {
         let mut f0 = [0.0; N];
         let mut fresh = true;
         let mut last_sample = self.sample(t, &y)?;
+        // A free start's first state is part of its solution, and often its fastest (a stage
+        // coasting up): the statistics over the step ends see it. From the pad it is at rest,
+        // and flights from there report as before.
+        if sim.free_start.is_some() {
+            rec.step(&last_sample).map_err(|stop| SimError::Recorder { t_s: t, stop })?;
+        }
         // The step the loop writes into, boxed so that the flight's frame stays small.
         let mut step = Box::new(ode::Step::<N>::empty());
         // The centre of mass's height and rate at the last step's end, when the next step starts

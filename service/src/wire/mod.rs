@@ -18,7 +18,7 @@ mod settings;
 
 pub use brakes::{AirBrakesSpec, BrakeInterpolationSpec, BrakeModeSpec};
 pub use environment::{from_bearing, AtmosphereSpec, EnvironmentSpec, GravitySpec, WindSpec};
-pub use launch::LaunchSpec;
+pub use launch::{FreeStartSpec, LaunchSpec, StartPointSpec};
 pub use motor::{parametric_curve, parse_csv_curve, GrainsSpec, MotorSpec, PropellantTableSpec, ThrustSpec};
 pub use recovery::{ParachuteSpec, TriggerSpec};
 pub use rocket::tag_component_schemas;
@@ -171,7 +171,14 @@ impl Flight {
         sim.parachutes = parachutes;
         sim.air_brakes = air_brakes;
         sim.settings = settings;
+        if let Some(fs) = &self.launch.free_start {
+            sim.free_start = Some(fs.build(&sim, "launch.free_start")?);
+        }
         sim.validate().map_err(|e| match e {
+            // The engine's free start is the launch's on the wire.
+            hpr_engine::sim::SimError::Input { field, reason } if field.starts_with("free_start") => {
+                err(format!("launch.{field}"), reason)
+            }
             hpr_engine::sim::SimError::Input { field, reason } => err(field, reason),
             other => err("flight", other.to_string()),
         })?;
