@@ -809,3 +809,128 @@ fn regress_rocketpy_example_forms_convert_as_rocketpy_flies_them() {
     assert!(err.contains("flight_kwargs.initial_solution") && err.contains("the 14 numbers"), "{err}");
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+/// One way to break a field of a case's inputs.
+#[derive(Clone, Copy, Debug)]
+enum Break {
+    Delete,
+    Null,
+    Text,
+    Number(f64),
+    EmptyList,
+}
+
+/// Every field of `v` (lists of more than 8 items as wholes: a table broken in one row is the
+/// table's case), as a path of object keys and list indices, with the ways to break it.
+fn breakable(v: &serde_json::Value, path: &mut Vec<serde_json::Value>, out: &mut Vec<(Vec<serde_json::Value>, Break)>) {
+    use serde_json::Value;
+    if !path.is_empty() {
+        let mut ways = vec![Break::Delete, Break::Null, Break::Text];
+        match v {
+            Value::Number(_) => ways.extend([-1.0, 0.0, 1e300, 1e-300].map(Break::Number)),
+            Value::Array(_) => ways.push(Break::EmptyList),
+            _ => {}
+        }
+        out.extend(ways.into_iter().map(|w| (path.clone(), w)));
+    }
+    match v {
+        Value::Object(o) => {
+            for (k, x) in o {
+                if path.is_empty() && matches!(k.as_str(), "notes" | "python" | "rocketpy_version") {
+                    continue;
+                }
+                path.push(Value::from(k.as_str()));
+                breakable(x, path, out);
+                path.pop();
+            }
+        }
+        Value::Array(a) if a.len() <= 8 => {
+            for (i, x) in a.iter().enumerate() {
+                path.push(Value::from(i));
+                breakable(x, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+fn apply_break(doc: &mut serde_json::Value, path: &[serde_json::Value], how: Break) {
+    use serde_json::Value;
+    let (last, parents) = path.split_last().expect("a field");
+    let mut at = doc;
+    for p in parents {
+        at = match p {
+            Value::String(k) => &mut at[k.as_str()],
+            _ => &mut at[p.as_u64().expect("an index") as usize],
+        };
+    }
+    let new = match how {
+        Break::Delete => {
+            match (at, last) {
+                (Value::Object(o), Value::String(k)) => {
+                    o.remove(k);
+                }
+                (Value::Array(a), i) => {
+                    a.remove(i.as_u64().expect("an index") as usize);
+                }
+                _ => unreachable!("a field of an object or a list"),
+            }
+            return;
+        }
+        Break::Null => Value::Null,
+        Break::Text => Value::from("x"),
+        Break::Number(x) => Value::from(x),
+        Break::EmptyList => Value::Array(Vec::new()),
+    };
+    match last {
+        Value::String(k) => at[k.as_str()] = new,
+        i => at[i.as_u64().expect("an index") as usize] = new,
+    }
+}
+
+/// The converter on inputs it has never seen: every field of Calisto's inputs, and every fifth
+/// of Camoes's (air brakes, a condition trigger, the day's weather) and Defiance's (a hybrid's
+/// propellant table), broken one at a time (deleted, null, text, −1, 0, 1e300, 1e-300, an empty
+/// list). Each broken case is refused with a reason or converts; each one that converts flies
+/// or fails with an error, under a step cap of 20,000 that bounds the test's time. None may
+/// panic: a panic is this test's failure. Measured: 3,779 broken cases, 546 refused with the
+/// field, 3,209 flown (most fields of a record are RocketPy's descriptive or derived values the
+/// converter does not read), and 24 failing in flight with an error, all of them at 1e300 (a
+/// wind at Mach ∞, a state that overflows, a step size that collapses under a 1e300 m² canopy).
+#[test]
+fn regress_broken_inputs_are_refused_or_flown_never_a_panic() {
+    let real = cases_dir().parent().expect("rocketpy/").join("realflights/cases");
+    let (mut tried, mut refused, mut flown, mut failed) = (0, 0, 0, 0);
+    for (dir, name, every) in [(cases_dir(), "calisto", 1), (real.clone(), "camoes", 5), (real, "defiance", 5)] {
+        let path = dir.join(format!("{name}_inputs.json"));
+        let base = Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut ways = Vec::new();
+        breakable(&base.inputs, &mut Vec::new(), &mut ways);
+        for (path, how) in ways.iter().step_by(every) {
+            let mut c = base.clone();
+            apply_break(&mut c.inputs, path, *how);
+            tried += 1;
+            match c.convert(DragVariant::A, "calm") {
+                Err(e) => {
+                    assert!(!e.to_string().is_empty(), "{name} {path:?} {how:?}: an empty reason");
+                    refused += 1;
+                }
+                Ok(mut conv) => {
+                    conv.flight.settings.max_steps = 20_000;
+                    match hpr_validate::measure::fly(&conv) {
+                        Ok(_) => flown += 1,
+                        Err(e) => {
+                            if failed < 30 {
+                                eprintln!("{name} {path:?} {how:?}: {e}");
+                            }
+                            failed += 1
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("{tried} broken cases: {refused} refused, {flown} flown, {failed} failed in flight");
+    assert!(refused > 0 && flown > 0, "{tried} broken cases: {refused} refused, {flown} flown");
+}
