@@ -3202,19 +3202,35 @@ components:
         type: object
       - description: |-
           When every condition given holds, in free flight or under another canopy: the vertical
-          speed below a value and the height above the pad above another (either may be left out,
-          not both). It fires when the last of them comes to hold, on the way up as well as down
-          (a flight computer's "slow and high enough" rule).
+          speed below a value, the height above the pad above another, the static pressure above
+          or below others (any may be left out, not all). It fires when the last of them comes to
+          hold, on the way up as well as down (a flight computer's "slow and high enough" rule, or
+          a barometric deployment: descending and the pressure above the value at a height).
         properties:
           conditions:
             description: |-
               When every condition given holds, in free flight or under another canopy: the vertical
-              speed below a value and the height above the pad above another (either may be left out,
-              not both). It fires when the last of them comes to hold, on the way up as well as down
-              (a flight computer's "slow and high enough" rule).
+              speed below a value, the height above the pad above another, the static pressure above
+              or below others (any may be left out, not all). It fires when the last of them comes to
+              hold, on the way up as well as down (a flight computer's "slow and high enough" rule, or
+              a barometric deployment: descending and the pressure above the value at a height).
             properties:
               height_above_m:
                 description: Fires only while the height above the pad is above this, m.
+                format: double
+                type:
+                - number
+                - 'null'
+              pressure_above_pa:
+                description: |-
+                  Fires only while the static pressure at the centre of mass (the flight's atmosphere at
+                  its height) is above this, Pa: a barometric altimeter's "below a height".
+                format: double
+                type:
+                - number
+                - 'null'
+              pressure_below_pa:
+                description: Fires only while that pressure is below this, Pa.
                 format: double
                 type:
                 - number

@@ -233,14 +233,24 @@ fn analytic_condition_triggers_fire_where_their_last_condition_comes_to_hold() {
     sim.parachutes.push(Parachute {
         name: "slow and high".into(),
         cd_s_m2: 0.3,
-        trigger: Trigger::Conditions { vertical_speed_below_m_s: Some(10.0), height_above_m: Some(50.0) },
+        trigger: Trigger::Conditions {
+            vertical_speed_below_m_s: Some(10.0),
+            height_above_m: Some(50.0),
+            pressure_above_pa: None,
+            pressure_below_pa: None,
+        },
         lag_s: 1.5,
         added_air_m3: 0.0,
     });
     sim.parachutes.push(Parachute {
         name: "high".into(),
         cd_s_m2: 0.2,
-        trigger: Trigger::Conditions { vertical_speed_below_m_s: None, height_above_m: Some(100.0) },
+        trigger: Trigger::Conditions {
+            vertical_speed_below_m_s: None,
+            height_above_m: Some(100.0),
+            pressure_above_pa: None,
+            pressure_below_pa: None,
+        },
         lag_s: 100.0,
         added_air_m3: 0.0,
     });
@@ -259,4 +269,52 @@ fn analytic_condition_triggers_fire_where_their_last_condition_comes_to_hold() {
     let high = trig(1);
     assert!((high.h_cm_m - site - 100.0).abs() < 1e-6, "fired at {} m", high.h_cm_m - site);
     assert!(high.h_cm_rate_m_s > 10.0, "on the way up");
+}
+
+/// A trigger on the static pressure fires where the air at the centre of mass has it: "falling
+/// and the pressure above the air's at 300 m" on the way down at 300 m, "the pressure below the
+/// air's at 150 m" on the way up at 150 m, both to 1e-6 m (the event's 1e-10 s at tens of m/s).
+/// The pressure at 300 m is also the US Standard Atmosphere's closed form for the troposphere,
+/// p₀ (1 − L H/T₀)^(g₀ M/(R L)) at the geopotential height H (NOAA 1976, eq. 33a), within 1e-6
+/// relative (both evaluate the same law; the table's values are rounded to that).
+#[test]
+fn analytic_pressure_triggers_fire_where_the_air_has_their_pressure() {
+    let mut sim = test_flight(Wind::CALM);
+    let site = sim.env.earth.site().h_m;
+    let asl = |h_agl: f64| site - sim.env.earth.geoid_undulation_m() + h_agl;
+    let p_at = |h_agl: f64| sim.env.atmosphere.air(asl(h_agl)).expect("in the atmosphere").pressure_pa;
+    let (p300, p150) = (p_at(300.0), p_at(150.0));
+    let h_geo = 6_356_766.0 * asl(300.0) / (6_356_766.0 + asl(300.0));
+    let closed = 101_325.0 * (1.0 - 0.0065 * h_geo / 288.15).powf(9.80665 * 0.028_964_4 / (8.314_32 * 0.0065));
+    assert!((p300 / closed - 1.0).abs() < 1e-6, "ISA at 300 m: {p300} Pa against {closed} Pa");
+    let conditions = |v: Option<f64>, above: Option<f64>, below: Option<f64>| Trigger::Conditions {
+        vertical_speed_below_m_s: v,
+        height_above_m: None,
+        pressure_above_pa: above,
+        pressure_below_pa: below,
+    };
+    for (name, trigger) in
+        [("low", conditions(Some(0.0), Some(p300), None)), ("high", conditions(None, None, Some(p150)))]
+    {
+        sim.parachutes.push(Parachute { name: name.into(), cd_s_m2: 0.2, trigger, lag_s: 1000.0, added_air_m3: 0.0 });
+    }
+    let mut rec = Memory::default();
+    sim.run(&mut rec).expect("flies");
+    let trig = |i: usize| {
+        rec.events.iter().find(|e| e.kind == EventKind::ParachuteTrigger { index: i }).expect("a trigger").sample
+    };
+    let (low, high) = (trig(0), trig(1));
+    assert!((low.h_cm_m - site - 300.0).abs() < 1e-6, "low fired at {} m", low.h_cm_m - site);
+    assert!(low.h_cm_rate_m_s < 0.0, "on the way down");
+    assert!((high.h_cm_m - site - 150.0).abs() < 1e-6, "high fired at {} m", high.h_cm_m - site);
+    assert!(high.h_cm_rate_m_s > 0.0, "on the way up");
+    let mut bad = test_flight(Wind::CALM);
+    bad.parachutes.push(Parachute {
+        name: "vacuum".into(),
+        cd_s_m2: 0.2,
+        trigger: conditions(None, Some(0.0), None),
+        lag_s: 1.0,
+        added_air_m3: 0.0,
+    });
+    assert!(matches!(bad.run(&mut Memory::default()), Err(hpr_engine::sim::SimError::Input { .. })));
 }

@@ -165,6 +165,19 @@ fn real_flight_features_build_and_name_their_fields() {
     bad["parachutes"][0]["trigger"] = json!({"conditions": {}});
     let e = build_err(bad);
     assert!(e.starts_with("parachutes[0].trigger.conditions: needs"), "{e}");
+    // A barometric condition builds, and a pressure that is no pressure is refused by name.
+    let mut baro = example();
+    baro["parachutes"][0]["trigger"] =
+        json!({"conditions": {"vertical_speed_below_m_s": 0.0, "pressure_above_pa": 92000.0}});
+    let f: Flight = serde_json::from_value(baro.clone()).expect("parses");
+    let sim = f.build().expect("builds");
+    assert!(matches!(
+        sim.parachutes[0].trigger,
+        hpr_engine::sim::Trigger::Conditions { pressure_above_pa: Some(p), pressure_below_pa: None, .. } if p == 92000.0
+    ));
+    baro["parachutes"][0]["trigger"]["conditions"]["pressure_below_pa"] = json!(-1.0);
+    let e = build_err(baro);
+    assert!(e.starts_with("parachutes[0].trigger.conditions.pressure_below_pa: must be > 0"), "{e}");
 }
 
 /// Offsets of the thrust and aerodynamic lines (ADR 0042) build into the vehicle in body axes,

@@ -266,14 +266,19 @@ CONDITIONS = {
     "z_agl_above_m": lambda v: lambda p, h, y: h > v,
     "z_asl_below_m": lambda v: lambda p, h, y: y[2] < v,
     "z_agl_below_m": lambda v: lambda p, h, y: h < v,
+    "pressure_above_pa": lambda v: lambda p, h, y: p > v,
+    "pressure_below_pa": lambda v: lambda p, h, y: p < v,
 }
 
 
 def condition(key):
     """A recorded condition's key in its canonical form, or None: the converter's own reading
     (`rocketpy.rs`, `trigger_condition`): the speed as vz, v_z or vertical_speed, a height as z,
-    h, height or altitude, always with asl or agl."""
+    h, height or altitude, always with asl or agl, the pressure as p or pressure."""
     parts = key.split("_")
+    if len(parts) == 3 and parts[0] in ("p", "pressure") and parts[2] == "pa":
+        c = f"pressure_{parts[1]}_pa"
+        return c if c in CONDITIONS else None
     if parts[-3:] == ["below", "m", "s"] and parts[:-3] in (["vz"], ["v", "z"], ["vertical", "speed"]):
         return "vz_below_m_s"
     if len(parts) == 4 and parts[0] in ("z", "h", "height", "altitude") and parts[3] == "m":

@@ -57,17 +57,26 @@ pub const FIN_THICKNESS_M: f64 = 0.003;
 pub const FIN_CROSS_SECTION: CrossSectionSpec = CrossSectionSpec::Square;
 
 /// The conditions a parachute's trigger function may be recorded with (Camoes's reference case
-/// has the first two): the vertical speed below a value, m/s, and the centre of dry mass's
-/// height above or below one, above sea level (`z_asl_`, RocketPy's `y[2]`) or above the ground
-/// (`z_agl_`, its trigger's `h`), m.
-pub const TRIGGER_CONDITIONS: [&str; 5] =
-    ["vz_below_m_s", "z_asl_above_m", "z_agl_above_m", "z_asl_below_m", "z_agl_below_m"];
+/// has the first two): the vertical speed below a value, m/s, the centre of dry mass's height
+/// above or below one, above sea level (`z_asl_`, RocketPy's `y[2]`) or above the ground
+/// (`z_agl_`, its trigger's `h`), m, and the pressure its trigger is given (`p`) above or below
+/// one, Pa.
+pub const TRIGGER_CONDITIONS: [&str; 7] = [
+    "vz_below_m_s",
+    "z_asl_above_m",
+    "z_agl_above_m",
+    "z_asl_below_m",
+    "z_agl_below_m",
+    "pressure_above_pa",
+    "pressure_below_pa",
+];
 
 /// A trigger condition's key in its canonical form (`TRIGGER_CONDITIONS`), or `None` for a key
 /// hpr does not know. Besides the canonical keys, a record may spell each part of a key in
 /// another unambiguous way: the vertical speed as `vz`, `v_z` or `vertical_speed`, a height as
 /// `z`, `h`, `height` or `altitude`, always with its datum (`asl` or `agl`) and its relation
-/// (`above` or `below`). A height without a datum, or any other word, is not guessed.
+/// (`above` or `below`), the pressure as `p` or `pressure` with its relation and `pa`. A height
+/// without a datum, or any other word, is not guessed.
 pub fn trigger_condition(key: &str) -> Option<&'static str> {
     let parts: Vec<&str> = key.split('_').collect();
     match parts.as_slice() {
@@ -76,6 +85,9 @@ pub fn trigger_condition(key: &str) -> Option<&'static str> {
         }
         [q, datum, relation, "m"] if matches!(*q, "z" | "h" | "height" | "altitude") => {
             TRIGGER_CONDITIONS.iter().copied().find(|c| *c == format!("z_{datum}_{relation}_m"))
+        }
+        [q, relation, "pa"] if matches!(*q, "p" | "pressure") => {
+            TRIGGER_CONDITIONS.iter().copied().find(|c| *c == format!("pressure_{relation}_pa"))
         }
         _ => None,
     }
@@ -564,9 +576,13 @@ impl Case {
         inputs.push(thrust_source);
         inputs.extend(motor_note);
 
+        let (environment, weather) = self.environment(env)?;
+        // The air the flight flies, for the heights at which a pressure trigger fires.
+        let air = environment.build().map_err(|e| ValidateError::Build { reason: e.to_string() })?.atmosphere;
+
         // Parachutes: 'apogee', a height above the ground on the way down, or conditions on the
-        // vertical speed and the height (a trigger function recorded in structured form, its
-        // conditions' keys `TRIGGER_CONDITIONS`).
+        // vertical speed, the height and the pressure (a trigger function recorded in structured
+        // form, its conditions' keys `TRIGGER_CONDITIONS`).
         let elevation = self.num_at(env, "/elevation_m")?;
         let mut parachutes = Vec::new();
         let mut added_air: Vec<f64> = Vec::new();
@@ -596,7 +612,7 @@ impl Case {
                                 format!(
                                     "a condition hpr does not know (it knows {}; the speed may also be \
                                      v_z or vertical_speed, a height h, height or altitude, always with \
-                                     asl or agl)",
+                                     asl or agl, the pressure p)",
                                     TRIGGER_CONDITIONS.join(", ")
                                 ),
                             ));
@@ -630,29 +646,51 @@ impl Case {
                     };
                     let vz = num("vz_below_m_s")?;
                     let above = height("z_asl_above_m", "z_agl_above_m")?;
+                    let (pa, pb) = (num("pressure_above_pa")?, num("pressure_below_pa")?);
+                    let pressure = pa.is_some() || pb.is_some();
                     match height("z_asl_below_m", "z_agl_below_m")? {
                         // Descending (vz < 0) and below a height is RocketPy's own height trigger,
                         // and hpr's.
-                        Some(below) if vz == Some(0.0) && above.is_none() => {
+                        Some(below) if vz == Some(0.0) && above.is_none() && !pressure => {
                             (TriggerSpec::HeightM(below), Some(below), below)
                         }
                         Some(_) => {
                             return Err(self.field_err(
                                 &format!("{path}/trigger"),
                                 "a height below a value has an hpr form only with vz_below_m_s 0 and no height above \
-                                 (descending through that height)",
+                                 or pressure (descending through that height)",
                             ))
                         }
-                        None if vz.is_none() && above.is_none() => {
+                        None if vz.is_none() && above.is_none() && !pressure => {
                             return Err(
                                 self.field_err(&format!("{path}/trigger"), "a trigger function with no condition")
                             )
                         }
-                        None => (
-                            TriggerSpec::Conditions { vertical_speed_below_m_s: vz, height_above_m: above },
-                            above,
-                            f64::INFINITY,
-                        ),
+                        None => {
+                            // RocketPy's `p` is the atmosphere's pressure at the centre of dry mass's
+                            // height (its noise aside), hpr's the same at the centre of mass's.
+                            // A pressure above a value holds below the height where the air has it:
+                            // the parachute opens there on the way down, after those at apogee.
+                            let rank = match pa {
+                                Some(x) => pressure_height_agl(&air, x, elevation).ok_or_else(|| {
+                                    self.field_err(
+                                        &format!("{path}/trigger/pressure_above_pa"),
+                                        format!("{x} Pa is no pressure of the flight's air below 30 km"),
+                                    )
+                                })?,
+                                None => f64::INFINITY,
+                            };
+                            (
+                                TriggerSpec::Conditions {
+                                    vertical_speed_below_m_s: vz,
+                                    height_above_m: above,
+                                    pressure_above_pa: pa,
+                                    pressure_below_pa: pb,
+                                },
+                                above,
+                                rank,
+                            )
+                        }
                     }
                 }
                 other => {
@@ -754,7 +792,6 @@ impl Case {
             });
         }
 
-        let (environment, weather) = self.environment(env)?;
         // RocketPy's `Flight` defaults where the case leaves them out: 80° and 90°, said so.
         let mut angle = |key: &str, default: f64| -> Result<f64, ValidateError> {
             match doc["flight_kwargs"].get(key) {
@@ -862,6 +899,24 @@ impl Case {
                 (TriggerSpec::HeightM(t), Some(h)) => *t = h + lift,
                 (TriggerSpec::Conditions { height_above_m: Some(t), .. }, Some(h)) => *t = h + lift,
                 _ => {}
+            }
+            // A pressure holds at a height of RocketPy's centre of dry mass, which hpr's is
+            // `lift` above: the pressure there (the same air, a little higher).
+            if let TriggerSpec::Conditions { pressure_above_pa, pressure_below_pa, .. } = &mut p.trigger {
+                for x in [pressure_above_pa, pressure_below_pa].into_iter().flatten() {
+                    let z = pressure_height_agl(&sim.env.atmosphere, *x, elevation).ok_or_else(|| {
+                        self.field_err(
+                            &format!("/rocket/parachutes/{}", p.name),
+                            format!("{x} Pa is no pressure of the flight's air below 30 km"),
+                        )
+                    })?;
+                    *x = sim
+                        .env
+                        .atmosphere
+                        .air(elevation + z + lift)
+                        .map_err(|e| ValidateError::Build { reason: e.to_string() })?
+                        .pressure_pa;
+                }
             }
         }
         // RocketPy's frame has its origin at the centre of dry mass on the pad, hpr's at the rail's
@@ -1618,6 +1673,31 @@ fn nonzero_under(v: &Value, path: &str, pick: &dyn Fn(&str) -> bool) -> Option<(
         }),
         _ => None,
     }
+}
+
+/// The height above the site at which `atmosphere` has the pressure `pa`, by bisection over
+/// the heights from the site to 30 km up (pressure falls with height: hydrostatics), or `None`
+/// where it has no such pressure there. For the order in which parachutes open.
+fn pressure_height_agl(atmosphere: &hpr_engine::atmosphere::Atmosphere, pa: f64, elevation_m: f64) -> Option<f64> {
+    let p = |h: f64| atmosphere.air(elevation_m + h).ok().map(|a| a.pressure_pa);
+    let (mut lo, mut hi) = (0.0, 30_000.0);
+    if p(lo)? < pa {
+        // Above the value only below the ground: it holds nowhere the flight goes.
+        return None;
+    }
+    if p(hi)? > pa {
+        return None;
+    }
+    // 60 halvings of 30 km: below a micrometre.
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if p(mid)? > pa {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// A RocketPy state [t, x, y, z, vx, vy, vz, e0, e1, e2, e3, w1, w2, w3] (RocketPy 1.13.0

@@ -934,3 +934,42 @@ fn regress_broken_inputs_are_refused_or_flown_never_a_panic() {
     eprintln!("{tried} broken cases: {refused} refused, {flown} flown, {failed} failed in flight");
     assert!(refused > 0 && flown > 0, "{tried} broken cases: {refused} refused, {flown} flown");
 }
+
+/// A trigger on the pressure (RocketPy's trigger functions of `p`, its parachutes' barometric
+/// rule): Calisto's main, "descending and below 800 m", recorded instead as "descending and the
+/// pressure above the air's 800 m above the ground", opens where the height trigger opens. The
+/// converter finds the height at which the flight's air has that pressure (60 halvings of
+/// 30 km) and raises it as it raises the height triggers (RocketPy's centre of dry mass stands
+/// on its ground, hpr's above the rail's foot), so both fire at one height: within 1e-6 m and
+/// 1e-6 s (the events are located to 1e-10 s at the 18 m/s of the drogue's descent; a pressure
+/// not raised would fire 1.15 m, 0.06 s, lower).
+#[test]
+fn regress_pressure_trigger_opens_where_the_height_trigger_does() {
+    use hpr_engine::recorder::{EventKind, Memory};
+    let c = case("calisto");
+    let main = c.inputs["rocket"]["parachutes"]
+        .as_array()
+        .expect("parachutes")
+        .iter()
+        .position(|p| p["name"] == "Main")
+        .expect("a main");
+    assert_eq!(c.inputs["rocket"]["parachutes"][main]["trigger"], 800);
+    let by_height = c.convert(DragVariant::A, "calm").expect("converts");
+    let sim = by_height.flight.build().expect("builds");
+    let elevation = c.inputs["environments"]["calm"]["elevation_m"].as_f64().expect("elevation");
+    let pressure = sim.env.atmosphere.air(elevation + 800.0).expect("air").pressure_pa;
+    let mut baro = c.clone();
+    baro.inputs["rocket"]["parachutes"][main]["trigger"] =
+        serde_json::json!({"type": "python_function", "vz_below_m_s": 0, "pressure_above_pa": pressure});
+    let by_pressure = baro.convert(DragVariant::A, "calm").expect("converts");
+    let opened = |conv: &Converted| {
+        let mut rec = Memory::default();
+        conv.flight.build().expect("builds").run(&mut rec).expect("flies");
+        let i = conv.flight.parachutes.iter().position(|p| p.name == "Main").expect("the main flies");
+        rec.events.iter().find(|e| e.kind == EventKind::ParachuteTrigger { index: i }).expect("triggers").sample
+    };
+    let (h, p) = (opened(&by_height), opened(&by_pressure));
+    assert!(p.h_cm_rate_m_s < 0.0, "on the way down");
+    assert!((p.h_cm_m - h.h_cm_m).abs() < 1e-6, "pressure trigger {} m, height trigger {} m", p.h_cm_m, h.h_cm_m);
+    assert!((p.t_s - h.t_s).abs() < 1e-6, "pressure trigger at {} s, height trigger at {} s", p.t_s, h.t_s);
+}

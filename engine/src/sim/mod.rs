@@ -67,14 +67,20 @@ pub enum Trigger {
     /// When the named user event fires.
     UserEvent(String),
     /// When every condition given holds, in free flight or under a canopy: the centre of mass's
-    /// vertical speed below a value and its height above the launch site above another
-    /// (RocketPy's trigger functions of the state, as the Camoes example's `vz < 5 and z > 300`).
+    /// vertical speed below a value, its height above the launch site above another, the static
+    /// pressure there above or below others (RocketPy's trigger functions of the state and the
+    /// pressure, as the Camoes example's `vz < 5 and z > 300`, or a barometric `p > 92 kPa`).
     /// It fires when the last of them comes to hold, on the way up as well as down.
     Conditions {
         /// The vertical speed must be below this, m/s (positive up).
         vertical_speed_below_m_s: Option<f64>,
         /// The height above the launch site must be above this, m.
         height_above_m: Option<f64>,
+        /// The static pressure at the centre of mass, in the flight's atmosphere, must be
+        /// above this, Pa (a barometric altimeter's "below a height").
+        pressure_above_pa: Option<f64>,
+        /// It must be below this, Pa.
+        pressure_below_pa: Option<f64>,
     },
     /// At a delay after the first event of this name (`EventKind::name`: "burnout",
     /// "apogee", "rail_exit", …).
@@ -381,12 +387,21 @@ impl Simulation {
                         "must name another parachute, with a delay not negative",
                     )
                 }
-                Trigger::Conditions { vertical_speed_below_m_s: v, height_above_m: h } => {
-                    if v.is_none() && h.is_none() {
+                Trigger::Conditions {
+                    vertical_speed_below_m_s: v,
+                    height_above_m: h,
+                    pressure_above_pa: pa,
+                    pressure_below_pa: pb,
+                } => {
+                    let all = [v, h, pa, pb];
+                    if all.iter().all(|c| c.is_none()) {
                         return bad(&format!("parachutes[{i}].trigger"), "needs at least one condition");
                     }
-                    if v.is_some_and(|v| !v.is_finite()) || h.is_some_and(|h| !h.is_finite()) {
+                    if all.iter().any(|c| c.is_some_and(|c| !c.is_finite())) {
                         return bad(&format!("parachutes[{i}].trigger"), "conditions must be finite");
+                    }
+                    if [pa, pb].iter().any(|p| p.is_some_and(|p| p <= 0.0)) {
+                        return bad(&format!("parachutes[{i}].trigger"), "a pressure must be above zero");
                     }
                 }
                 Trigger::UserEvent(n) if !self.user_events.iter().any(|u| &u.name == n) => {

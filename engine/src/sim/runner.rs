@@ -294,13 +294,32 @@ impl<'a> Runner<'a> {
             }
             // Every condition holds when the smallest of their margins is at or above zero.
             Probe::ChuteConditions(i) => {
-                let Trigger::Conditions { vertical_speed_below_m_s, height_above_m } = sim.parachutes[*i].trigger
+                let Trigger::Conditions {
+                    vertical_speed_below_m_s,
+                    height_above_m,
+                    pressure_above_pa,
+                    pressure_below_pa,
+                } = sim.parachutes[*i].trigger
                 else {
                     unreachable!()
                 };
                 let speed = vertical_speed_below_m_s.map_or(f64::INFINITY, |v| v - rate);
                 let height = height_above_m.map_or(f64::INFINITY, |above| h - (sim.env.earth.site().h_m + above));
-                speed.min(height)
+                let mut margin = speed.min(height);
+                if pressure_above_pa.is_some() || pressure_below_pa.is_some() {
+                    // The air at the centre of mass's height above sea level; outside the
+                    // atmosphere's range the derivative fails there too, and no condition holds.
+                    let p = sim
+                        .env
+                        .atmosphere
+                        .air(h - sim.env.earth.geoid_undulation_m())
+                        .map_or(f64::NAN, |a| a.pressure_pa);
+                    let above = pressure_above_pa.map_or(f64::INFINITY, |x| p - x);
+                    let below = pressure_below_pa.map_or(f64::INFINITY, |x| x - p);
+                    // NaN (no air) is below every margin: min would drop it.
+                    margin = if p.is_nan() { f64::NAN } else { margin.min(above).min(below) };
+                }
+                margin
             }
             _ => unreachable!("not a height probe"),
         }

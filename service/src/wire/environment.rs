@@ -124,7 +124,7 @@ pub fn from_bearing(speed_m_s: f64, from_deg: f64) -> (f64, f64) {
 
 impl EnvironmentSpec {
     /// Checks the site, the air and the wind and builds the environment.
-    pub(super) fn build(&self) -> Result<Environment, FieldError> {
+    pub fn build(&self) -> Result<Environment, FieldError> {
         let e = self;
         let lat = finite("environment.latitude_deg", e.latitude_deg)?;
         if lat.abs() > 90.0 {

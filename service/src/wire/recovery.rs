@@ -50,9 +50,10 @@ pub enum TriggerSpec {
         delay_s: f64,
     },
     /// When every condition given holds, in free flight or under another canopy: the vertical
-    /// speed below a value and the height above the pad above another (either may be left out,
-    /// not both). It fires when the last of them comes to hold, on the way up as well as down
-    /// (a flight computer's "slow and high enough" rule).
+    /// speed below a value, the height above the pad above another, the static pressure above
+    /// or below others (any may be left out, not all). It fires when the last of them comes to
+    /// hold, on the way up as well as down (a flight computer's "slow and high enough" rule, or
+    /// a barometric deployment: descending and the pressure above the value at a height).
     Conditions {
         /// Fires only while the vertical speed is below this, m/s (positive up).
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -60,6 +61,13 @@ pub enum TriggerSpec {
         /// Fires only while the height above the pad is above this, m.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         height_above_m: Option<f64>,
+        /// Fires only while the static pressure at the centre of mass (the flight's atmosphere at
+        /// its height) is above this, Pa: a barometric altimeter's "below a height".
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pressure_above_pa: Option<f64>,
+        /// Fires only while that pressure is below this, Pa.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pressure_below_pa: Option<f64>,
     },
     /// After another parachute (by index) opens.
     AfterParachute {
@@ -83,19 +91,32 @@ pub(super) fn build(chutes: &[ParachuteSpec]) -> Result<Vec<Parachute>, FieldErr
                 event: event.clone(),
                 delay_s: non_negative(&format!("{p}.trigger.after_event.delay_s"), *delay_s)?,
             },
-            TriggerSpec::Conditions { vertical_speed_below_m_s, height_above_m } => {
-                if vertical_speed_below_m_s.is_none() && height_above_m.is_none() {
+            TriggerSpec::Conditions {
+                vertical_speed_below_m_s,
+                height_above_m,
+                pressure_above_pa,
+                pressure_below_pa,
+            } => {
+                if [vertical_speed_below_m_s, height_above_m, pressure_above_pa, pressure_below_pa]
+                    .iter()
+                    .all(|c| c.is_none())
+                {
                     return Err(err(
                         format!("{p}.trigger.conditions"),
-                        "needs vertical_speed_below_m_s, height_above_m or both",
+                        "needs one or more of vertical_speed_below_m_s, height_above_m, pressure_above_pa, pressure_below_pa",
                     ));
                 }
+                let field = |name: &str| format!("{p}.trigger.conditions.{name}");
                 Trigger::Conditions {
                     vertical_speed_below_m_s: vertical_speed_below_m_s
-                        .map(|v| finite(&format!("{p}.trigger.conditions.vertical_speed_below_m_s"), v))
+                        .map(|v| finite(&field("vertical_speed_below_m_s"), v))
                         .transpose()?,
-                    height_above_m: height_above_m
-                        .map(|h| finite(&format!("{p}.trigger.conditions.height_above_m"), h))
+                    height_above_m: height_above_m.map(|h| finite(&field("height_above_m"), h)).transpose()?,
+                    pressure_above_pa: pressure_above_pa
+                        .map(|x| positive(&field("pressure_above_pa"), x))
+                        .transpose()?,
+                    pressure_below_pa: pressure_below_pa
+                        .map(|x| positive(&field("pressure_below_pa"), x))
                         .transpose()?,
                 }
             }
