@@ -360,6 +360,16 @@ impl SweepRequest {
                     ))
                 }
             };
+            // A flight that starts free does not fly its rail: dispersing the rail would change
+            // nothing, so it is refused rather than reported as a spread of zero.
+            let on_rail = match &target {
+                Target::Tilt => true,
+                Target::Pointer(ptr) => ptr.starts_with("/launch/") && !ptr.starts_with("/launch/free_start"),
+                _ => false,
+            };
+            if on_rail && flight.launch.free_start.is_some() {
+                return Err(err(path, "the flight starts free (launch.free_start): its rail is not flown"));
+            }
             if let Target::Pointer(ptr) = &target {
                 if base_doc.pointer(ptr).is_none() {
                     with_default_factor(&mut base_doc, &flight, ptr).map_err(|reason| err(&path, reason))?;

@@ -191,3 +191,47 @@ fn val_thrust_misalignment_disperses_by_pointer() {
         assert!(w[1].1 < w[0].1, "northing rose from {:?} to {:?}", w[0], w[1]);
     }
 }
+
+/// A sweep of a flight that starts free (`launch.free_start`, ADR 0043) disperses its start: the
+/// vertical speed of a vertical start at 800 m, sampled about 150 m/s, raises the apogee run
+/// after run (each run a coast; none fails). Dispersing the rail of such a flight would change
+/// nothing, so it is refused with the dispersion's path instead of reported as a spread of zero.
+#[test]
+fn regress_free_start_disperses_its_state_and_not_its_rail() {
+    let mut flight: Value = serde_json::from_str(examples::text("hpr98-l").unwrap()).unwrap();
+    flight["launch"]["free_start"] = json!({
+        "t_s": 5.0, "east_m": 0.0, "north_m": 0.0, "up_m": 800.0,
+        "v_east_m_s": 0.0, "v_north_m_s": 0.0, "v_up_m_s": 150.0, "q_wxyz": [1.0, 0.0, 0.0, 0.0]
+    });
+    let body = json!({
+        "flight": flight.clone(), "runs": 24, "seed": 2,
+        "dispersion": {"/launch/free_start/v_up_m_s": {"normal": {"std": 5.0}}}
+    });
+    let (runs, agg) = sweep(body);
+    assert_eq!(agg["failed"]["total"], 0, "{}", agg["failed"]);
+    let mut by_speed: Vec<(f64, f64)> = runs
+        .iter()
+        .map(|r| {
+            (
+                r["sampled"]["/launch/free_start/v_up_m_s"].as_f64().unwrap(),
+                r["summary"]["apogee_agl_m"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    by_speed.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in by_speed.windows(2) {
+        assert!(w[1].1 > w[0].1, "apogee fell from {:?} to {:?}", w[0], w[1]);
+    }
+    for key in ["launch.inclination_deg", "launch.tilt_deg", "/launch/rail_length_m"] {
+        let body = json!({
+            "flight": flight.clone(), "runs": 4, "seed": 2,
+            "dispersion": {key: {"normal": {"std": 1.0}}}
+        });
+        let req: hpr_service::sweep::SweepRequest = serde_json::from_value(body).unwrap();
+        let limits =
+            hpr_service::sweep::SweepLimits { max_runs: 100, flight: hpr_service::request::FlightLimits::default() };
+        let e =
+            req.check(&limits).err().unwrap_or_else(|| panic!("{key}: dispersing the rail was accepted")).to_string();
+        assert!(e.starts_with(&format!("dispersion.{key}: the flight starts free")), "{e}");
+    }
+}
