@@ -924,7 +924,7 @@ impl Case {
         let pad_dry_cg = crate::measure::dry_cg_on_pad(&sim);
         flight.launch.free_start = self.initial_solution(
             doc,
-            self.roll_deg(rocket, sigma)?,
+            sigma,
             self.num_at(env, "/elevation_m")?,
             [pad_dry_cg.x(), pad_dry_cg.y(), pad_dry_cg.z()],
         )?;
@@ -1169,7 +1169,7 @@ impl Case {
     fn initial_solution(
         &self,
         doc: &Value,
-        roll_deg: f64,
+        sigma: f64,
         elevation_m: f64,
         pad_dry_cg: [f64; 3],
     ) -> Result<Option<FreeStartSpec>, ValidateError> {
@@ -1178,6 +1178,8 @@ impl Case {
             None | Some(Value::Null) => return Ok(None),
             Some(v) => v,
         };
+        // Only a flight from a state needs the roll of RocketPy's body axes.
+        let roll_deg = self.roll_deg(&doc["rocket"], sigma)?;
         let state: Vec<f64> = v
             .as_array()
             .filter(|a| a.len() == 14)

@@ -894,8 +894,8 @@ fn apply_break(doc: &mut serde_json::Value, path: &[serde_json::Value], how: Bre
 /// propellant table), broken one at a time (deleted, null, text, −1, 0, 1e300, 1e-300, an empty
 /// list). Each broken case is refused with a reason or converts; each one that converts flies
 /// or fails with an error, under a step cap of 20,000 that bounds the test's time. None may
-/// panic: a panic is this test's failure. Measured: 3,779 broken cases, 546 refused with the
-/// field, 3,209 flown (most fields of a record are RocketPy's descriptive or derived values the
+/// panic: a panic is this test's failure. Measured: 3,779 broken cases, 543 refused with the
+/// field, 3,212 flown (most fields of a record are RocketPy's descriptive or derived values the
 /// converter does not read), and 24 failing in flight with an error, all of them at 1e300 (a
 /// wind at Mach ∞, a state that overflows, a step size that collapses under a 1e300 m² canopy).
 #[test]

@@ -176,11 +176,20 @@ fn val_rocketpy_calisto_from_rocketpys_state_in_the_coast() {
 }
 
 /// A state that is not RocketPy's 14 numbers is refused with the field and the form it needs.
+/// The rail buttons' angle is read only where a start needs it: without it a flight from the
+/// pad converts, and a flight from a state is refused naming it.
 #[test]
 fn regress_initial_solution_not_a_state_is_refused() {
     let path = cases_dir().join("calisto_inputs.json");
-    let mut case = Case::load(&path).expect("loads");
+    let base = Case::load(&path).expect("loads");
+    let mut case = base.clone();
     case.inputs["flight_kwargs"]["initial_solution"] = serde_json::json!([0.0, 1.0, 2.0]);
     let e = case.convert(DragVariant::A, "calm").expect_err("refused").to_string();
     assert!(e.contains("flight_kwargs.initial_solution") && e.contains("14 numbers"), "{e}");
+    let mut no_angle = base.clone();
+    no_angle.inputs["rocket"]["rail_buttons"][0].as_object_mut().expect("a button").remove("angular_position");
+    no_angle.convert(DragVariant::A, "calm").expect("a flight from the pad needs no roll");
+    no_angle.inputs["flight_kwargs"]["initial_solution"] = rocketpy_state(5.0).into();
+    let e = no_angle.convert(DragVariant::A, "calm").expect_err("refused").to_string();
+    assert!(e.contains("/rocket/rail_buttons/0/angular_position"), "{e}");
 }
