@@ -160,6 +160,14 @@ fn val_club_example_wind_from_the_west() {
     assert!(agg["landing"]["east_m"]["mean"].as_f64().unwrap() > 200.0, "{}", agg["landing"]["east_m"]);
 }
 
+/// Each run's sampled value of `key` beside its summary's `metric`, in the order of the samples.
+fn sampled_against(runs: &[Value], key: &str, metric: &str) -> Vec<(f64, f64)> {
+    let mut v: Vec<(f64, f64)> =
+        runs.iter().map(|r| (r["sampled"][key].as_f64().unwrap(), r["summary"][metric].as_f64().unwrap())).collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    v
+}
+
 /// Thrust misalignment as a dispersion (ADR 0042): with `rocket.offsets` in the flight, its
 /// numbers are dispersed by pointer like any other. hpr98-l's rail points north (heading 0), so
 /// x_B is east and y_B the rail's lower side; a thrust line moved toward +y_B turns the nose
@@ -176,16 +184,7 @@ fn val_thrust_misalignment_disperses_by_pointer() {
     });
     let (runs, agg) = sweep(body);
     assert_eq!(agg["failed"]["total"], 0, "{}", agg["failed"]);
-    let mut by_offset: Vec<(f64, f64)> = runs
-        .iter()
-        .map(|r| {
-            (
-                r["sampled"]["/rocket/offsets/thrust_m/1"].as_f64().unwrap(),
-                r["summary"]["apogee_north_m"].as_f64().unwrap(),
-            )
-        })
-        .collect();
-    by_offset.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let by_offset = sampled_against(&runs, "/rocket/offsets/thrust_m/1", "apogee_north_m");
     assert!(by_offset[0].0 < -0.003 && by_offset[39].0 > 0.003, "{:?} … {:?}", by_offset[0], by_offset[39]);
     for w in by_offset.windows(2) {
         assert!(w[1].1 < w[0].1, "northing rose from {:?} to {:?}", w[0], w[1]);
@@ -209,17 +208,7 @@ fn regress_free_start_disperses_its_state_and_not_its_rail() {
     });
     let (runs, agg) = sweep(body);
     assert_eq!(agg["failed"]["total"], 0, "{}", agg["failed"]);
-    let mut by_speed: Vec<(f64, f64)> = runs
-        .iter()
-        .map(|r| {
-            (
-                r["sampled"]["/launch/free_start/v_up_m_s"].as_f64().unwrap(),
-                r["summary"]["apogee_agl_m"].as_f64().unwrap(),
-            )
-        })
-        .collect();
-    by_speed.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for w in by_speed.windows(2) {
+    for w in sampled_against(&runs, "/launch/free_start/v_up_m_s", "apogee_agl_m").windows(2) {
         assert!(w[1].1 > w[0].1, "apogee fell from {:?} to {:?}", w[0], w[1]);
     }
     for key in ["launch.inclination_deg", "launch.tilt_deg", "/launch/rail_length_m"] {

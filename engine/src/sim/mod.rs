@@ -430,8 +430,12 @@ impl Simulation {
                 return bad("free_start", "state must be finite");
             }
             let cm = fs.r_o + fs.attitude.apply(&self.vehicle.mass_props(fs.t_s, &self.burning_at(fs.t_s)).r);
-            if self.env.earth.height_m(&cm) < self.env.earth.site().h_m {
-                return bad("free_start.r_o", "the centre of mass starts underground");
+            let h = self.env.earth.height_m(&cm);
+            if !h.is_finite() {
+                return bad("free_start.r_o", "puts the centre of mass at no finite height");
+            }
+            if h < self.env.earth.site().h_m {
+                return bad("free_start.r_o", "puts the centre of mass below the pad's height");
             }
         }
         Ok(())

@@ -81,17 +81,10 @@ impl FreeStartSpec {
     /// The engine's free start on `sim` (its vehicle gives the point's place in the body), or
     /// the field at fault. `path` is the spec's own (`launch.free_start`).
     pub(super) fn build(&self, sim: &Simulation, path: &str) -> Result<FreeStart, FieldError> {
+        // The time's range and the start's height are the engine's checks (`Simulation::validate`),
+        // reported under this path by `Flight::build`.
         let f = |name: &str, v: f64| finite(&format!("{path}.{name}"), v);
         let t_s = f("t_s", self.t_s)?;
-        if !(t_s >= 0.0 && t_s < sim.settings.time_cap_s) {
-            return Err(err(
-                format!("{path}.t_s"),
-                format!(
-                    "must be at or after the flight's start (0 s) and before its time cap ({} s)",
-                    sim.settings.time_cap_s
-                ),
-            ));
-        }
         let r = Vec3::new(f("east_m", self.east_m)?, f("north_m", self.north_m)?, f("up_m", self.up_m)?);
         let v = Vec3::new(
             f("v_east_m_s", self.v_east_m_s)?,
@@ -116,23 +109,8 @@ impl FreeStartSpec {
             StartPointSpec::CentreOfDryMass => StartPoint::CentreOfDryMass,
             StartPointSpec::NoseTip => StartPoint::NoseTip,
         };
-        let start = sim.free_start_at(point, t_s, r, v, Attitude::from_wxyz(w, x, y, z), Vec3::new(p, q, rr));
-        // The centre of mass below the pad's height would end the flight before it starts.
-        let cm = start.r_o + start.attitude.apply(&sim.vehicle.mass_props(t_s, &burning_at(sim, t_s)).r);
-        let h = sim.env.earth.height_m(&cm);
-        if !h.is_finite() {
-            return Err(err(format!("{path}.up_m"), "puts the centre of mass at no finite height"));
-        }
-        if h < sim.env.earth.site().h_m {
-            return Err(err(format!("{path}.up_m"), "puts the centre of mass below the pad's height"));
-        }
-        Ok(start)
+        Ok(sim.free_start_at(point, t_s, r, v, Attitude::from_wxyz(w, x, y, z), Vec3::new(p, q, rr)))
     }
-}
-
-/// Whether each motor burns just after `t` (the interval a flight starting there is on).
-fn burning_at(sim: &Simulation, t: f64) -> Vec<bool> {
-    sim.vehicle.motors.iter().map(|m| t >= m.ignition_s && t < m.burnout_s()).collect()
 }
 
 impl LaunchSpec {

@@ -175,7 +175,11 @@ impl Flight {
             sim.free_start = Some(fs.build(&sim, "launch.free_start")?);
         }
         sim.validate().map_err(|e| match e {
-            // The engine's free start is the launch's on the wire.
+            // The engine's free start is the launch's on the wire; its nose tip's position is
+            // the start's height there.
+            hpr_engine::sim::SimError::Input { field, reason } if field == "free_start.r_o" => {
+                err("launch.free_start.up_m", reason)
+            }
             hpr_engine::sim::SimError::Input { field, reason } if field.starts_with("free_start") => {
                 err(format!("launch.{field}"), reason)
             }
