@@ -275,8 +275,9 @@ fn analytic_condition_triggers_fire_where_their_last_condition_comes_to_hold() {
 /// and the pressure above the air's at 300 m" on the way down at 300 m, "the pressure below the
 /// air's at 150 m" on the way up at 150 m, both to 1e-6 m (the event's 1e-10 s at tens of m/s).
 /// The pressure at 300 m is also the US Standard Atmosphere's closed form for the troposphere,
-/// p₀ (1 − L H/T₀)^(g₀ M/(R L)) at the geopotential height H (NOAA 1976, eq. 33a), within 1e-6
-/// relative (both evaluate the same law; the table's values are rounded to that).
+/// p₀ (1 − L H/T₀)^(g₀ M/(R L)) at the geopotential height H (NOAA 1976, eq. 33a), within 1e-12
+/// relative: both evaluate the same law with the same constants, so they differ by the rounding
+/// of a power at most (measured: equal to the bit).
 #[test]
 fn analytic_pressure_triggers_fire_where_the_air_has_their_pressure() {
     let mut sim = test_flight(Wind::CALM);
@@ -286,7 +287,7 @@ fn analytic_pressure_triggers_fire_where_the_air_has_their_pressure() {
     let (p300, p150) = (p_at(300.0), p_at(150.0));
     let h_geo = 6_356_766.0 * asl(300.0) / (6_356_766.0 + asl(300.0));
     let closed = 101_325.0 * (1.0 - 0.0065 * h_geo / 288.15).powf(9.80665 * 0.028_964_4 / (8.314_32 * 0.0065));
-    assert!((p300 / closed - 1.0).abs() < 1e-6, "ISA at 300 m: {p300} Pa against {closed} Pa");
+    assert!((p300 / closed - 1.0).abs() < 1e-12, "ISA at 300 m: {p300} Pa against {closed} Pa");
     let conditions = |v: Option<f64>, above: Option<f64>, below: Option<f64>| Trigger::Conditions {
         vertical_speed_below_m_s: v,
         height_above_m: None,
